@@ -3,6 +3,7 @@
 //!
 //! `cargo run --release -p projectile-fmu --example rigid_wall -- [out_dir] [spacing_m] [t_end_s]`
 
+use projectile_fmu::particles::LatticeOrientation;
 use projectile_fmu::run::{run_rigid_wall, RunOptions};
 use projectile_fmu::SimConfig;
 use std::path::PathBuf;
@@ -34,7 +35,11 @@ fn main() {
         cfg.ice.plasticity = v != 0.0;
     }
     if let Some(v) = env("ROT") {
-        cfg.lattice_diagonal = v != 0.0;
+        cfg.lattice = match v as i64 {
+            0 => LatticeOrientation::Axes,
+            1 => LatticeOrientation::Diagonal,
+            _ => LatticeOrientation::Oblique,
+        };
     }
     if let Some(v) = env("RS") {
         cfg.ice.rate_factor_scale = v;

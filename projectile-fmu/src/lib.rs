@@ -37,8 +37,9 @@
 //!
 //! # Defaults
 //! Spacing 2.78 mm (18 particles across the 50 mm reference stone, 3,112
-//! particles, about 84 neighbours within the support), lattice body
-//! diagonal along the impact axis, quintic kernel with `h = dx`, CFL 0.3
+//! particles, about 84 neighbours within the support), lattice oblique to
+//! the impact axis (no low-index plane parallel to the wall, see
+//! [`particles::LatticeOrientation`]), quintic kernel with `h = dx`, CFL 0.3
 //! (`dt` about 2.0e-7 s, about 3,900 steps to 0.8 ms), no artificial
 //! viscosity or stress, critically damped penalty contact. The 0.8 ms
 //! rigid-wall reference case (`examples/rigid_wall.rs`): 4,000 steps of

@@ -104,17 +104,61 @@ pub fn lattice_sphere(d: f64, dx: f64, centre: V3) -> Vec<V3> {
     pts
 }
 
-/// Rotate lattice points about `centre` so the lattice body diagonal
-/// `[111]` lies along `z`: the (111) planes are `dx/sqrt 3` apart, so the
-/// sphere's pole (the first contact) is a small cap of a few particles
-/// instead of the flat (001) disc of the axis-aligned lattice.
-pub fn orient_diagonal(pts: &mut [V3], centre: V3) {
+/// How the lattice sits relative to the impact axis `z`.
+///
+/// Every family of lattice planes that is parallel to the wall makes the
+/// particles of one plane reach the wall together: after the stone has
+/// failed (about 20 us into the reference case) the material above the
+/// contact flies freely, so the contact force then arrives in pulses, one
+/// per plane, with the period `d_hkl / v` (for dx = 2.78 mm at 70 m/s:
+/// (001) 40 us, (011) 28 us, (111) 23 us). Those periods are comparable
+/// with the 50 us over which the project reads the peak force, so the
+/// peak depends on the lattice rather than on the ice. Measured on the
+/// reference hailstone (rigid wall, 50 us peak, dx = 2.78 / 1.39 mm):
+/// `Diagonal` 10.21 / 8.62 kN (-15.6 %), `Oblique` 8.75 / 8.49 kN (-3.0 %).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LatticeOrientation {
+    /// Lattice axes along x, y, z: the pole is a flat (001) disc of
+    /// particles and the (001) planes are parallel to the wall.
+    Axes,
+    /// Body diagonal `[111]` along `z`: the pole is a cap of 3 particles,
+    /// but the (111) planes (`dx/sqrt 3` apart) are parallel to the wall.
+    Diagonal,
+    /// `z` along the bisector of `[001]` and `[112]`: every plane family of
+    /// Miller index at most 2 is tilted at least 17.6 degrees from the wall,
+    /// so across a contact patch of radius `a` a plane's particles arrive
+    /// spread over `2 a tan(17.6 deg) / v` (for a = 10 mm at 70 m/s: 90 us)
+    /// instead of at once. The default.
+    Oblique,
+}
+
+/// Rotate lattice points about `centre` so the lattice sits as `orientation`
+/// says (the rotation's third row is the lattice direction put along `z`).
+pub fn orient(pts: &mut [V3], centre: V3, orientation: LatticeOrientation) {
     let s2 = std::f64::consts::FRAC_1_SQRT_2;
-    let s3 = 1.0 / 3f64.sqrt();
-    let s6 = 1.0 / 6f64.sqrt();
-    let e1 = [s2, -s2, 0.0];
-    let e2 = [s6, s6, -2.0 * s6];
-    let e3 = [s3, s3, s3];
+    let [e1, e2, e3] = match orientation {
+        LatticeOrientation::Axes => return,
+        LatticeOrientation::Diagonal => {
+            let s3 = 1.0 / 3f64.sqrt();
+            let s6 = 1.0 / 6f64.sqrt();
+            [[s2, -s2, 0.0], [s6, s6, -2.0 * s6], [s3, s3, s3]]
+        }
+        LatticeOrientation::Oblique => {
+            // e3 = ([001] + [112]/sqrt 6) normalised; e1 = [1-10]/sqrt 2 is
+            // perpendicular to it; e2 = e3 x e1.
+            let s6 = 1.0 / 6f64.sqrt();
+            let b = [s6, s6, 1.0 + 2.0 * s6];
+            let n = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
+            let e3 = [b[0] / n, b[1] / n, b[2] / n];
+            let e1 = [s2, -s2, 0.0];
+            let e2 = [
+                e3[1] * e1[2] - e3[2] * e1[1],
+                e3[2] * e1[0] - e3[0] * e1[2],
+                e3[0] * e1[1] - e3[1] * e1[0],
+            ];
+            [e1, e2, e3]
+        }
+    };
     for p in pts.iter_mut() {
         let q = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
         let d = |e: [f64; 3]| e[0] * q[0] + e[1] * q[1] + e[2] * q[2];

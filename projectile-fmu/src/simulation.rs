@@ -11,7 +11,7 @@ use crate::integrator::{drift, kick};
 use crate::kernel::{CubicSpline, KernelKind, QuinticSpline, WendlandC2};
 use crate::material::{ConstitutiveModel, MatState, Material, Tippmann};
 use crate::neighbours::NeighbourList;
-use crate::particles::{self, Particles, Sym, V3};
+use crate::particles::{self, LatticeOrientation, Particles, Sym, V3};
 use crate::timestep::{cfl_step, DEFAULT_CFL};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -45,9 +45,9 @@ pub struct SimConfig {
     pub gap: f64,
     /// Kernel.
     pub kernel: KernelKind,
-    /// Orient the lattice's body diagonal `[111]` along the impact axis
-    /// (smaller first-contact cap, see [`particles::orient_diagonal`]).
-    pub lattice_diagonal: bool,
+    /// How the lattice sits relative to the impact axis (see
+    /// [`particles::LatticeOrientation`]; default oblique).
+    pub lattice: LatticeOrientation,
     /// Smoothing length over spacing, `h = h_factor dx` (1.0 for the quintic
     /// spline = support 3 dx, about 92 neighbours; 1.2-1.3 is usual for the
     /// 2h-support kernels).
@@ -86,7 +86,7 @@ impl Default for SimConfig {
             spacing: DEFAULT_SPACING,
             gap: 1.0e-4,
             kernel: KernelKind::Quintic,
-            lattice_diagonal: true,
+            lattice: LatticeOrientation::Oblique,
             h_factor: 1.0,
             cfl: DEFAULT_CFL,
             av_alpha: 0.0,
@@ -241,9 +241,7 @@ impl Simulation {
         let d0 = cfg.contact_distance_factor * cfg.spacing;
         // lowest particle centre at gap + d0 (its contact "skin" touches at gap)
         let mut pts = particles::lattice_sphere(cfg.diameter, cfg.spacing, [0.0; 3]);
-        if cfg.lattice_diagonal {
-            particles::orient_diagonal(&mut pts, [0.0; 3]);
-        }
+        particles::orient(&mut pts, [0.0; 3], cfg.lattice);
         let zmin = pts.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
         let cz = cfg.gap + d0 - zmin;
         for p in pts.iter_mut() {

@@ -15,6 +15,7 @@
 //! force pulse, `t_c = FWHM / 0.566` (for `sin^1.5(pi t / t_c)`), which is
 //! insensitive to the first-particle onset and to late rattling contacts.
 
+use projectile_fmu::particles::LatticeOrientation;
 use projectile_fmu::{SimConfig, Simulation};
 use std::f64::consts::PI;
 
@@ -28,7 +29,7 @@ fn hertz_peak_force_and_contact_time_within_10_percent() {
     cfg.ice.failure = false;
     cfg.ice.plasticity = false;
     cfg.contact_damping = 0.0;
-    cfg.lattice_diagonal = true;
+    cfg.lattice = LatticeOrientation::Diagonal;
     cfg.gap = 0.0;
     let mut sim = Simulation::new(cfg.clone()).unwrap();
     let r = cfg.diameter / 2.0;
