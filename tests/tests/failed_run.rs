@@ -2,10 +2,12 @@
 //! and the quantity; what was written stays readable and is marked
 //! incomplete; the exit code is 1.
 //!
-//! The case is a real one: with the bar's hourglass coefficient at 0.1 (the
-//! old default), a 150 m/s stone makes the impact face hourglass and the
-//! face sweeps through SPH particles at about 31 us. The projectile detects
-//! the particle centre crossing the surface.
+//! The case is a real one: the bar's one-point hexahedra without hourglass
+//! control (coefficient 0) under a 150 m/s stone; the impact face deforms in
+//! zero-energy modes and sweeps through SPH particles at about 22 us. The
+//! projectile detects the particle centre crossing the surface. (With the
+//! diagonal particle lattice this already happened at the coefficient 0.1,
+//! at 31 us; the oblique default lattice loads the face more evenly.)
 
 use hail_tests::{column, hail, scratch, summary};
 
@@ -19,7 +21,7 @@ fn an_unstable_run_fails_cleanly_with_time_unit_and_quantity() {
         out.to_str().unwrap(),
         "--quiet",
         "--set",
-        "target.hourglass_coefficient=0.1",
+        "target.hourglass_coefficient=0",
         "--set",
         "projectile.velocity_mps=150",
         "--set",
