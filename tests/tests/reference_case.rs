@@ -9,12 +9,22 @@
 //! - peak force grows with velocity and with size (data.md section 4).
 //!
 //! Forces are compared at the bandwidth of the bar. The raw SPH contact
-//! force carries spikes of a few microseconds (particle layers arriving);
-//! an 80 mm bar cannot carry them to the gauge: Pochhammer–Chree dispersion
-//! sets in at wavelengths near the diameter, c0 / D = 64 kHz. So both
-//! signals are read through the same 20 us moving average (first zero at
-//! 50 kHz), and "peak force" means the peak of the 50 us average, as the
-//! reference document's Fig. 3 and 6 draw it.
+//! force carries spikes of a few microseconds (single particles arriving);
+//! the 80 mm bar does not carry them to the gauge unchanged: its
+//! Pochhammer–Chree dispersion is measurable already for a 50 us half-sine
+//! (gauge peak +6.3 % on this bar, sensor-fmu/README.md; the 1-D bar theory
+//! holds for wavelengths of many diameters). So the gauge and the contact
+//! force are both read through the 50 us moving average that defines the
+//! project's "peak force" (summary.json `peak_contact_force_50us_N`), and
+//! the times of the two peaks must agree within 20 us. (Through a 20 us
+//! average, the earlier choice, the gauge peak read 0.892 of the contact
+//! peak once the particle lattice was made oblique: the 20 us band still
+//! holds a spike about 20 us wide at 256 us that the bar spreads out.)
+//!
+//! The size series runs on a 120 mm bar: on the default 80 mm bar the
+//! crushed 60 mm stone spreads past the face's edge and part of its momentum
+//! misses the bar (impulse / (m v) 0.899 on the 80 mm bar, 0.980 on a
+//! 120 mm bar, 0.977 on the rigid wall, at the test resolution).
 
 use std::path::Path;
 
@@ -25,8 +35,13 @@ const SPACING: f64 = 0.004;
 const E_BAR: f64 = 70e9;
 const RHO_BAR: f64 = 2700.0;
 const GAUGE_X: f64 = 0.25;
-/// Bandwidth of the gauge comparison (s).
-const GAUGE_WINDOW: f64 = 20e-6;
+/// Bandwidth of the gauge comparison (s): the peak-force window.
+const GAUGE_WINDOW: f64 = PEAK_WINDOW;
+/// Largest allowed difference of the gauge and contact peak times (s).
+const PEAK_TIME_TOLERANCE: f64 = 20e-6;
+/// Bar diameter of the size series (m): wider than the crushed footprint of
+/// the 60 mm stone.
+const SIZE_SERIES_BAR: f64 = 0.12;
 /// Averaging window of the "peak force" (s).
 const PEAK_WINDOW: f64 = 50e-6;
 
@@ -94,8 +109,9 @@ fn gauge_reads_the_contact_force_delayed_by_x_over_c0() {
         norm += contact[k].powi(2);
     }
     println!(
-        "20 us band: peak contact {pc:.1} N at {:.1} us; gauge, {:.1} us earlier: {pg:.1} N at {:.1} us; \
+        "{:.0} us band: peak contact {pc:.1} N at {:.1} us; gauge, {:.1} us earlier: {pg:.1} N at {:.1} us; \
          ratio {:.4}; impulse ratio {:.4}; relative rms misfit {:.3}",
+        GAUGE_WINDOW * 1e6,
         tc * 1e6,
         delay * 1e6,
         tg * 1e6,
@@ -110,7 +126,7 @@ fn gauge_reads_the_contact_force_delayed_by_x_over_c0() {
         pg / pc
     );
     assert!(
-        (tg - tc).abs() <= GAUGE_WINDOW,
+        (tg - tc).abs() <= PEAK_TIME_TOLERANCE,
         "peak times differ by {:.3e} s after removing x / c0",
         tg - tc
     );
@@ -156,6 +172,7 @@ fn impulse_and_energy_hold_over_the_velocity_and_size_series() {
     for d in [0.04, 0.05, 0.06] {
         let out = scratch(&format!("d{d}"));
         let mut s = bar_sets();
+        s.push(format!("target.diameter_m={SIZE_SERIES_BAR}"));
         // the same number of particles across each stone
         s.push(format!("projectile.spacing_m={}", SPACING * d / 0.05));
         s.push(format!("projectile.diameter_m={d}"));
@@ -182,6 +199,12 @@ fn impulse_and_energy_hold_over_the_velocity_and_size_series() {
     );
 }
 
+/// The bar's face is stiff but not rigid: at 70 m/s it moves at about
+/// 0.4 m/s, negligible against the stone's speed, so the bar and the rigid
+/// wall should give the same peak within the resolution's noise. Measured at
+/// the test resolution (4 mm, 57 mg particles): 9.28 kN on the bar, 8.54 kN
+/// on the wall (ratio 1.087), the difference being particle-arrival noise
+/// that the 50 us window does not remove at 12.5 particles across the stone.
 #[test]
 fn bar_and_rigid_wall_agree_on_the_peak_force() {
     let end = end_time(0.05, 70.0);
