@@ -154,14 +154,23 @@ enum FmuCmd {
 /// One line per finished point of a sweep or study.
 fn progress(done: usize, total: usize, o: &hail::sweep::Outcome) {
     match &o.summary {
-        Some(s) if o.status == "completed" => eprintln!(
-            "[{done}/{total}] {}: peak {:.3} kN at {:.1} us, impulse {:.3} m v ({:.0} s)",
-            o.point.name,
-            s.peak_contact_force_N * 1e-3,
-            s.time_of_peak_s * 1e6,
-            s.impulse_ratio,
-            s.wall_time_s
-        ),
+        Some(s) if o.status == "completed" => {
+            // the 50 us peak is the project's "peak force"; the raw peak is a
+            // few-microsecond particle spike
+            let band = match (s.peak_contact_force_50us_N, s.time_of_peak_50us_s) {
+                (Some(p), Some(t)) => {
+                    format!("peak (50 us) {:.3} kN at {:.1} us", p * 1e-3, t * 1e6)
+                }
+                _ => "peak (50 us) n/a: record shorter than 50 us".to_string(),
+            };
+            eprintln!(
+                "[{done}/{total}] {}: {band} (raw {:.3} kN), impulse {:.3} m v ({:.0} s)",
+                o.point.name,
+                s.peak_contact_force_N * 1e-3,
+                s.impulse_ratio,
+                s.wall_time_s
+            )
+        }
         _ => eprintln!(
             "[{done}/{total}] {}: FAILED: {}",
             o.point.name,

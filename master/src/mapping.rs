@@ -26,6 +26,8 @@ pub enum Conv {
 
 /// SPH kernel codes of the projectile FMU (`sph.kernel`).
 pub const KERNEL_CODES: &[(&str, i64)] = &[("quintic", 0), ("cubic", 1), ("wendland", 2)];
+/// Lattice orientation codes of the projectile FMU (`sph.lattice`).
+pub const LATTICE_CODES: &[(&str, i64)] = &[("oblique", 0), ("diagonal", 1), ("axes", 2)];
 /// Far-end codes of the sensor FMU (`bar.far_end`).
 pub const FAR_END_CODES: &[(&str, i64)] = &[("free", 0), ("fixed", 1), ("non-reflecting", 2)];
 
@@ -57,6 +59,11 @@ pub const PROJECTILE_PARAMS: &[(&str, Source, Conv)] = &[
         "sph.kernel",
         Source::Scenario("projectile.kernel"),
         Conv::Code(KERNEL_CODES),
+    ),
+    (
+        "sph.lattice",
+        Source::Scenario("projectile.lattice"),
+        Conv::Code(LATTICE_CODES),
     ),
     ("ice.E_Pa", Source::IceFile("E"), Conv::Real),
     ("ice.nu", Source::IceFile("nu"), Conv::Real),
@@ -358,4 +365,38 @@ pub fn projectile_config(
         }
     }
     cfg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Override;
+
+    fn lattice_param(overrides: &[&str]) -> ParamValue {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let ov: Vec<Override> = overrides
+            .iter()
+            .map(|s| Override::parse(s).unwrap())
+            .collect();
+        let s = Scenario::load(&root.join("models/scenarios/rigid-wall.toml"), &ov).unwrap();
+        projectile_params(&s)
+            .unwrap()
+            .into_iter()
+            .find(|(n, _)| n == "sph.lattice")
+            .expect("sph.lattice is passed to the projectile")
+            .1
+    }
+
+    #[test]
+    fn lattice_choice_reaches_the_projectile_as_its_code() {
+        assert_eq!(lattice_param(&[]), ParamValue::Int(0));
+        assert_eq!(
+            lattice_param(&["projectile.lattice=diagonal"]),
+            ParamValue::Int(1)
+        );
+        assert_eq!(
+            lattice_param(&["projectile.lattice=axes"]),
+            ParamValue::Int(2)
+        );
+    }
 }

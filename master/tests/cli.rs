@@ -92,6 +92,26 @@ fn bad_set_exits_2() {
 }
 
 #[test]
+fn bad_choice_names_the_allowed_values() {
+    let d = tmp("choice");
+    let sc = repo().join("models/scenarios/rigid-wall.toml");
+    let (code, err) = run(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--out",
+        d.to_str().unwrap(),
+        "--set",
+        "projectile.lattice=hexagonal",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("projectile.lattice"), "{err}");
+    for allowed in ["oblique", "diagonal", "axes"] {
+        assert!(err.contains(allowed), "{err}");
+    }
+    assert!(!d.join("summary.json").exists());
+}
+
+#[test]
 fn missing_scenario_exits_2() {
     let (code, err) = run(&["run", "no/such/file.toml", "--out", "/tmp/x"]);
     assert_eq!(code, 2, "{err}");

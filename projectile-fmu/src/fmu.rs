@@ -18,6 +18,7 @@
 use crate::error::SphError;
 use crate::ice::IceModel;
 use crate::kernel::KernelKind;
+use crate::particles::LatticeOrientation;
 use crate::simulation::{SimConfig, Simulation, DEFAULT_SPACING};
 use crate::vtk::VtkSeries;
 use fmi_export::{FmuModel, Io, ModelError, ModelInfo, VarId, VariableTable};
@@ -59,6 +60,7 @@ struct Ids {
     spacing: VarId,
     gap: VarId,
     kernel: VarId,
+    lattice: VarId,
     h_factor: VarId,
     cfl: VarId,
     av_alpha: VarId,
@@ -137,6 +139,16 @@ fn table(cfg: &ProjectileConfig) -> (VariableTable, Ids) {
             .start_int(0)
             .range(0.0, 2.0)
             .describe("kernel: 0 quintic spline (reference), 1 cubic spline, 2 Wendland C2")
+            .id(),
+        lattice: t
+            .integer("sph.lattice")
+            .parameter()
+            .start_int(0)
+            .range(0.0, 2.0)
+            .describe(
+                "particle lattice relative to the impact axis: 0 oblique (default; no low-index \
+                 plane parallel to the surface), 1 body diagonal [111] along it, 2 axes along it",
+            )
             .id(),
         h_factor: t
             .real("sph.h_factor")
@@ -421,12 +433,20 @@ impl ProjectileModel {
             value: code.to_string(),
             allowed: "0 (quintic), 1 (cubic) or 2 (Wendland)".into(),
         })?;
+        let code = io.int(i.lattice);
+        let lattice =
+            LatticeOrientation::from_code(code).ok_or_else(|| ModelError::OutOfRange {
+                name: "sph.lattice".into(),
+                value: code.to_string(),
+                allowed: "0 (oblique), 1 (diagonal) or 2 (axes)".into(),
+            })?;
         Ok(SimConfig {
             diameter: io.real(i.diameter),
             velocity: io.real(i.velocity),
             spacing: io.real(i.spacing),
             gap: io.real(i.gap),
             kernel,
+            lattice,
             h_factor: io.real(i.h_factor),
             cfl: io.real(i.cfl),
             av_alpha: io.real(i.av_alpha),

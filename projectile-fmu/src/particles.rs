@@ -132,6 +132,18 @@ pub enum LatticeOrientation {
     Oblique,
 }
 
+impl LatticeOrientation {
+    /// From the FMU parameter `sph.lattice`: 0 oblique, 1 diagonal, 2 axes.
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            0 => Some(Self::Oblique),
+            1 => Some(Self::Diagonal),
+            2 => Some(Self::Axes),
+            _ => None,
+        }
+    }
+}
+
 /// Rotate lattice points about `centre` so the lattice sits as `orientation`
 /// says (the rotation's third row is the lattice direction put along `z`).
 pub fn orient(pts: &mut [V3], centre: V3, orientation: LatticeOrientation) {

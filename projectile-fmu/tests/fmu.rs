@@ -45,6 +45,7 @@ fn info_declares_the_contract_variables() {
         "projectile.spacing_m",
         "projectile.gap_m",
         "sph.kernel",
+        "sph.lattice",
         "sph.h_factor",
         "sph.cfl",
         "sph.av_alpha",
@@ -186,6 +187,15 @@ fn out_of_range_parameters_name_the_variable() {
     io.set_int(id(&info, "sph.kernel"), 7);
     match m.setup(&mut io) {
         Err(ModelError::OutOfRange { name, .. }) => assert_eq!(name, "sph.kernel"),
+        r => panic!("{r:?}"),
+    }
+    let mut io = Io::new(&info.variables);
+    io.set_int(id(&info, "sph.lattice"), 3);
+    match m.setup(&mut io) {
+        Err(ModelError::OutOfRange { name, allowed, .. }) => {
+            assert_eq!(name, "sph.lattice");
+            assert!(allowed.contains("oblique"), "{allowed}");
+        }
         r => panic!("{r:?}"),
     }
 }
