@@ -9,6 +9,10 @@
 #   STEPS="study" scripts/validation.sh          # redo some steps, keep the other runs in OUT
 #   NO_BUILD=1 scripts/validation.sh             # use the binaries in $CARGO_TARGET_DIR as they are
 #
+# Discretisation: a spacing sweep of the rigid-wall case (2.78, 1.85,
+# 1.39 mm to SERIES_END, about 4 min) and a lattice-orientation sweep of the
+# reference case.
+#
 # Resolution: the reference case and the rigid wall at the default
 # resolution of their scenario files (spacing 2.78 mm, 3,112 particles,
 # 0.8 ms); the series and the study at SERIES_SPACING (default 2.78 mm, 3,112
@@ -21,7 +25,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 cd "$ROOT"
 OUT=${OUT:-out/validation}
 JOBS=${JOBS:-1}
-STEPS=${STEPS:-reference rigid-wall velocity size study}
+STEPS=${STEPS:-reference rigid-wall velocity size spacing lattice study}
 SERIES_SPACING=${SERIES_SPACING:-0.00278}
 SERIES_END=${SERIES_END:-4e-4}
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
@@ -62,6 +66,10 @@ step velocity hail sweep models/scenarios/reference.toml --vary projectile.veloc
     --set projectile.spacing_m="$SERIES_SPACING" --set run.end_time_s="$SERIES_END" --jobs "$JOBS" --out "$OUT/velocity"
 step size hail sweep models/scenarios/reference.toml --vary projectile.diameter_m=0.04,0.05,0.06 \
     --set projectile.spacing_m="$SERIES_SPACING" --set run.end_time_s="$SERIES_END" --jobs "$JOBS" --out "$OUT/size"
+step spacing hail sweep models/scenarios/rigid-wall.toml --vary projectile.spacing_m=0.00278,0.001853,0.00139 \
+    --set run.end_time_s="$SERIES_END" --jobs "$JOBS" --out "$OUT/spacing"
+step lattice hail sweep models/scenarios/reference.toml --vary projectile.lattice=oblique,diagonal,axes \
+    --set run.end_time_s="$SERIES_END" --jobs "$JOBS" --out "$OUT/lattice"
 step study hail study models/scenarios/parametric-study.toml \
     --set projectile.spacing_m="$SERIES_SPACING" --set run.end_time_s="$SERIES_END" --jobs "$JOBS" --out "$OUT/study"
 

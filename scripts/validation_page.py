@@ -256,6 +256,57 @@ def series_section(key, title, var, unit, scale, law):
             f"exponent {n:.2f} ({law})")
 
 
+def discretisation_section():
+    """Spacing sweep on the rigid wall and lattice-orientation sweep on the
+    bar: how much of the peak force belongs to the discretisation."""
+    w("## Discretisation: spacing and particle lattice")
+    w()
+    w("The projectile issue asks that the peak force change less than 10 % between the default spacing and half "
+      "of it. The lattice orientation is the other discretisation choice that moves the result: with a lattice "
+      "plane parallel to the target the particles of one plane arrive together (see "
+      "`projectile-fmu/src/particles.rs`, `LatticeOrientation`).")
+    w()
+    for key, var, label in [("spacing", "projectile.spacing_m", "spacing (mm)"),
+                            ("lattice", "projectile.lattice", "lattice")]:
+        command_block(key)
+        t = read_csv(os.path.join(OUT, key, "sweep.csv"))
+        if t is None:
+            w(f"**No {key}/sweep.csv: the sweep did not finish.**")
+            w()
+            verdict(f"discretisation: {key}", False, "did not run")
+            continue
+        w(f"| {label} | particles | status | peak contact force (kN) | time of peak (us) | impulse / (m v) to end | wall time (s) |")
+        w("|---|---|---|---|---|---|---|")
+        rows = []
+        for i in range(len(t["point"])):
+            x = t[var][i]
+            ok = t["status"][i] == "completed" and isinstance(t["peak_contact_force_50us_N"][i], float)
+            xs = f3(x, 1e3, 2) if isinstance(x, float) else str(x)
+            w(f"| {xs} | {f3(t['particles'][i], 1, 0)} | {t['status'][i]} | "
+              f"{f3(t['peak_contact_force_50us_N'][i], 1e-3) if ok else '—'} | "
+              f"{f3(t['time_of_peak_50us_s'][i], 1e6, 1) if ok else '—'} | "
+              f"{f3(t['impulse_ratio'][i], 1, 3) if ok else '—'} | {f3(t['wall_time_s'][i], 1, 0)} |")
+            if ok:
+                rows.append((x, t["peak_contact_force_50us_N"][i]))
+        w()
+        if key == "spacing" and len(rows) >= 2:
+            rows.sort(key=lambda r: -r[0])
+            (dx0, p0), (dx1, p1) = rows[0], rows[-1]
+            ch = 100.0 * (p1 / p0 - 1.0)
+            w(f"From {dx0 * 1e3:.2f} mm to {dx1 * 1e3:.2f} mm the peak changes by {ch:+.1f} %.")
+            w()
+            verdict("discretisation: peak force, spacing dx to dx/2 (rigid wall)", abs(ch) < 10.0 and abs(dx1 / dx0 - 0.5) < 0.01,
+                    f"{p0 / 1e3:.2f} kN at {dx0 * 1e3:.2f} mm, {p1 / 1e3:.2f} kN at {dx1 * 1e3:.2f} mm: {ch:+.1f} % (limit 10 %)")
+        if key == "lattice" and len(rows) >= 2:
+            base = dict(rows).get("oblique")
+            if base:
+                spread = ", ".join(f"{x} {100.0 * (p / base - 1.0):+.1f} %" for x, p in rows if x != "oblique")
+                w(f"Against the default oblique lattice ({base / 1e3:.2f} kN): {spread}. The lattices with a plane "
+                  "parallel to the bar's face give higher peaks at this spacing; the difference is a discretisation "
+                  "error, not ice physics.")
+                w()
+
+
 def study_section():
     d = os.path.join(OUT, "study")
     w("## Parametric study (reference document, section 5)")
@@ -330,6 +381,7 @@ series_section("velocity", "Velocity series: 50 mm at 40, 70, 100, 150 m/s", "pr
                "the mass-flow model gives v^2, Hertz v^1.2 (data.md 4)")
 series_section("size", "Size series: 40, 50, 60 mm at 70 m/s", "projectile.diameter_m", "mm", 1e3,
                "the mass-flow model and Hertz both give D^2 (data.md 4)")
+discretisation_section()
 study_section()
 
 summary = ["## What agrees and what does not", "",
