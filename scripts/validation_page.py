@@ -341,6 +341,16 @@ def study_section():
           "resolution rather than the ~50 us solid-phase peak; the peak-force column then measures the spike (set by "
           "E through the contact stiffness, not by sigma0, p_max or R). The post-peak mean force is the better measure here.")
         w()
+    sp = read_csv(os.path.join(OUT, "spacing", "sweep.csv"))
+    if sp is not None:
+        pk = [v for v, st in zip(sp["peak_contact_force_50us_N"], sp["status"]) if st == "completed" and isinstance(v, float)]
+        if len(pk) >= 2:
+            spread = 100.0 * (max(pk) - min(pk)) / (sum(pk) / len(pk))
+            w(f"**Resolution of this study:** the same case at three spacings (the spacing sweep above) spreads the peak by "
+              f"{spread:.1f} % of its mean; changes of the study smaller than that are within the discretisation's noise and "
+              "do not separate 'almost no effect' from 'moderate'. The study at a finer spacing: "
+              "`SERIES_SPACING=0.00185 STEPS=study scripts/validation.sh`.")
+            w()
     w("'Almost no effect': every change below 5 %; 'major': at least one change of 10 % or more, of the peak contact "
       "force, the peak gauge force (the bar reading, as the lab measures) or the post-peak mean force (the mean contact "
       "force from the peak to the end of the run). The post-peak mean is bounded by momentum (its integral is the impulse, "
