@@ -65,44 +65,34 @@ fn unknown_field_exits_2_with_file_line_field() {
     assert!(!d.join("out/summary.json").exists());
 }
 
+/// `hail run models/scenarios/SCENARIO --out DIR --set SET`.
+fn run_with_set(scenario: &str, out: &Path, set: &str) -> (i32, String) {
+    let sc = repo().join("models/scenarios").join(scenario);
+    run(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        set,
+    ])
+}
+
 #[test]
 fn bad_set_exits_2() {
     let d = tmp("set");
-    let sc = repo().join("models/scenarios/reference.toml");
-    let (code, err) = run(&[
-        "run",
-        sc.to_str().unwrap(),
-        "--out",
-        d.to_str().unwrap(),
-        "--set",
-        "projectile.velocity_mps=-5",
-    ]);
+    let (code, err) = run_with_set("reference.toml", &d, "projectile.velocity_mps=-5");
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--set projectile.velocity_mps"), "{err}");
     assert!(err.contains("out of range"), "{err}");
-    let (code, err) = run(&[
-        "run",
-        sc.to_str().unwrap(),
-        "--out",
-        d.to_str().unwrap(),
-        "--set",
-        "nonsense",
-    ]);
+    let (code, err) = run_with_set("reference.toml", &d, "nonsense");
     assert_eq!(code, 2, "{err}");
 }
 
 #[test]
 fn bad_choice_names_the_allowed_values() {
     let d = tmp("choice");
-    let sc = repo().join("models/scenarios/rigid-wall.toml");
-    let (code, err) = run(&[
-        "run",
-        sc.to_str().unwrap(),
-        "--out",
-        d.to_str().unwrap(),
-        "--set",
-        "projectile.lattice=hexagonal",
-    ]);
+    let (code, err) = run_with_set("rigid-wall.toml", &d, "projectile.lattice=hexagonal");
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("projectile.lattice"), "{err}");
     for allowed in ["oblique", "diagonal", "axes"] {
