@@ -346,10 +346,11 @@ def study_section():
         pk = [v for v, st in zip(sp["peak_contact_force_50us_N"], sp["status"]) if st == "completed" and isinstance(v, float)]
         if len(pk) >= 2:
             spread = 100.0 * (max(pk) - min(pk)) / (sum(pk) / len(pk))
-            w(f"**Resolution of this study:** the same case at three spacings (the spacing sweep above) spreads the peak by "
-              f"{spread:.1f} % of its mean; changes of the study smaller than that are within the discretisation's noise and "
-              "do not separate 'almost no effect' from 'moderate'. The study at a finer spacing: "
-              "`SERIES_SPACING=0.00185 STEPS=study scripts/validation.sh`.")
+            w(f"**Resolution of this study:** the rigid-wall case at 2.78, 1.85 and 1.39 mm (the spacing sweep above) "
+              f"spreads the peak by {spread:.1f} % of its mean; changes of the study of that size may be discretisation "
+              "noise rather than an effect of the parameter, so they do not reliably separate 'almost no effect' from "
+              "'moderate'. The study's own spacing is in its command above "
+              "(`SERIES_SPACING=... STEPS=study scripts/validation.sh` redoes it at another).")
             w()
     w("'Almost no effect': every change below 5 %; 'major': at least one change of 10 % or more, of the peak contact "
       "force, the peak gauge force (the bar reading, as the lab measures) or the post-peak mean force (the mean contact "
