@@ -375,11 +375,29 @@ fn finish_run(
             hail::interrupt::EXIT_CODE
         );
     } else if !quiet {
+        // the 50 us band-limited peaks are the project's "peak force"; the
+        // raw contact peak is a few-microsecond particle spike
+        let band = match (
+            s.peak_contact_force_50us_N,
+            s.time_of_peak_50us_s,
+            s.peak_gauge_force_50us_N
+                .filter(|_| s.target != "rigid-wall"),
+        ) {
+            (Some(p), Some(t), Some(g)) => format!(
+                "peak force (50 us) {:.3} kN at {:.1} us, gauge {:.3} kN",
+                p * 1e-3,
+                t * 1e6,
+                g * 1e-3
+            ),
+            (Some(p), Some(t), None) => {
+                format!("peak force (50 us) {:.3} kN at {:.1} us", p * 1e-3, t * 1e6)
+            }
+            _ => "peak force (50 us) n/a: record shorter than 50 us".to_string(),
+        };
         eprintln!(
-            "completed: peak contact force {:.4e} N at {:.4e} s, peak gauge force {:.4e} N, impulse {:.4e} N s ({:.3} m v), energy error {:.3e}, {} steps in {:.1} s",
-            s.peak_contact_force_N,
-            s.time_of_peak_s,
-            s.peak_gauge_force_N,
+            "completed: {band}; raw contact peak {:.3} kN at {:.1} us; impulse {:.4} N s ({:.3} m v); energy error {:.2e}; {} steps in {:.1} s",
+            s.peak_contact_force_N * 1e-3,
+            s.time_of_peak_s * 1e6,
             s.impulse_contact_Ns,
             s.impulse_ratio,
             s.energy_balance_error,
