@@ -32,6 +32,28 @@ pub const DEFAULT_SPACING: f64 = 2.78e-3;
 /// Set 0 for elastic verification (Hertz).
 pub const DEFAULT_CONTACT_DAMPING: f64 = 1.0;
 
+/// Evaluates `$body` with `$k` bound to the kernel of `$kind`: one
+/// monomorphised copy of the hot loop per kernel (static dispatch), written
+/// once.
+macro_rules! with_kernel {
+    ($kind:expr, |$k:ident| $body:expr) => {
+        match $kind {
+            KernelKind::Quintic => {
+                let $k = QuinticSpline;
+                $body
+            }
+            KernelKind::Cubic => {
+                let $k = CubicSpline;
+                $body
+            }
+            KernelKind::Wendland => {
+                let $k = WendlandC2;
+                $body
+            }
+        }
+    };
+}
+
 /// Everything that defines a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimConfig {
@@ -515,47 +537,19 @@ impl Simulation {
     fn update_rates(&mut self) {
         let p = &mut self.particles;
         let pp = &self.pair;
-        match self.cfg.kernel {
-            KernelKind::Quintic => forces::rates(
-                QuinticSpline,
-                pp,
-                &p.x,
-                &p.v,
-                &p.mass,
-                &p.rho,
-                &self.nl,
-                &mut self.pairs,
-                &mut p.drho,
-                &mut p.l,
-                &mut self.binv,
-            ),
-            KernelKind::Cubic => forces::rates(
-                CubicSpline,
-                pp,
-                &p.x,
-                &p.v,
-                &p.mass,
-                &p.rho,
-                &self.nl,
-                &mut self.pairs,
-                &mut p.drho,
-                &mut p.l,
-                &mut self.binv,
-            ),
-            KernelKind::Wendland => forces::rates(
-                WendlandC2,
-                pp,
-                &p.x,
-                &p.v,
-                &p.mass,
-                &p.rho,
-                &self.nl,
-                &mut self.pairs,
-                &mut p.drho,
-                &mut p.l,
-                &mut self.binv,
-            ),
-        }
+        with_kernel!(self.cfg.kernel, |k| forces::rates(
+            k,
+            pp,
+            &p.x,
+            &p.v,
+            &p.mass,
+            &p.rho,
+            &self.nl,
+            &mut self.pairs,
+            &mut p.drho,
+            &mut p.l,
+            &mut self.binv,
+        ))
     }
 
     fn update_material(&mut self, dt: f64) {
@@ -635,83 +629,31 @@ impl Simulation {
                         }
                     }
                 });
-            match self.cfg.kernel {
-                KernelKind::Quintic => forces::accelerations_corrected(
-                    QuinticSpline,
-                    pp,
-                    &p.x,
-                    &p.v,
-                    &p.mass,
-                    &p.rho,
-                    &self.mfull,
-                    &p.r_art,
-                    &self.pairs,
-                    &mut p.a,
-                ),
-                KernelKind::Cubic => forces::accelerations_corrected(
-                    CubicSpline,
-                    pp,
-                    &p.x,
-                    &p.v,
-                    &p.mass,
-                    &p.rho,
-                    &self.mfull,
-                    &p.r_art,
-                    &self.pairs,
-                    &mut p.a,
-                ),
-                KernelKind::Wendland => forces::accelerations_corrected(
-                    WendlandC2,
-                    pp,
-                    &p.x,
-                    &p.v,
-                    &p.mass,
-                    &p.rho,
-                    &self.mfull,
-                    &p.r_art,
-                    &self.pairs,
-                    &mut p.a,
-                ),
-            }
+            with_kernel!(self.cfg.kernel, |k| forces::accelerations_corrected(
+                k,
+                pp,
+                &p.x,
+                &p.v,
+                &p.mass,
+                &p.rho,
+                &self.mfull,
+                &p.r_art,
+                &self.pairs,
+                &mut p.a,
+            ))
         } else {
-            match self.cfg.kernel {
-                KernelKind::Quintic => forces::accelerations(
-                    QuinticSpline,
-                    pp,
-                    &p.x,
-                    &p.v,
-                    &p.mass,
-                    &p.rho,
-                    &self.sr2,
-                    &p.r_art,
-                    &self.pairs,
-                    &mut p.a,
-                ),
-                KernelKind::Cubic => forces::accelerations(
-                    CubicSpline,
-                    pp,
-                    &p.x,
-                    &p.v,
-                    &p.mass,
-                    &p.rho,
-                    &self.sr2,
-                    &p.r_art,
-                    &self.pairs,
-                    &mut p.a,
-                ),
-                KernelKind::Wendland => forces::accelerations(
-                    WendlandC2,
-                    pp,
-                    &p.x,
-                    &p.v,
-                    &p.mass,
-                    &p.rho,
-                    &self.sr2,
-                    &p.r_art,
-                    &self.pairs,
-                    &mut p.a,
-                ),
-            }
+            with_kernel!(self.cfg.kernel, |k| forces::accelerations(
+                k,
+                pp,
+                &p.x,
+                &p.v,
+                &p.mass,
+                &p.rho,
+                &self.sr2,
+                &p.r_art,
+                &self.pairs,
+                &mut p.a,
+            ))
         }
         if let Some(t) = self.target.as_mut() {
             self.contact = contact::evaluate(
