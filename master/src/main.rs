@@ -151,26 +151,31 @@ enum FmuCmd {
     },
 }
 
+/// The 50 us band-limited peak force (the project's "peak force"; the raw
+/// contact peak is a few-microsecond particle spike), with the gauge's if
+/// `gauge`.
+fn band_peak(s: &hail::run::Summary, gauge: bool) -> String {
+    let (Some(p), Some(t)) = (s.peak_contact_force_50us_N, s.time_of_peak_50us_s) else {
+        return "peak force (50 us) n/a: record shorter than 50 us".to_string();
+    };
+    let mut line = format!("peak force (50 us) {:.3} kN at {:.1} us", p * 1e-3, t * 1e6);
+    if let Some(g) = s.peak_gauge_force_50us_N.filter(|_| gauge) {
+        line += &format!(", gauge {:.3} kN", g * 1e-3);
+    }
+    line
+}
+
 /// One line per finished point of a sweep or study.
 fn progress(done: usize, total: usize, o: &hail::sweep::Outcome) {
     match &o.summary {
-        Some(s) if o.status == "completed" => {
-            // the 50 us peak is the project's "peak force"; the raw peak is a
-            // few-microsecond particle spike
-            let band = match (s.peak_contact_force_50us_N, s.time_of_peak_50us_s) {
-                (Some(p), Some(t)) => {
-                    format!("peak (50 us) {:.3} kN at {:.1} us", p * 1e-3, t * 1e6)
-                }
-                _ => "peak (50 us) n/a: record shorter than 50 us".to_string(),
-            };
-            eprintln!(
-                "[{done}/{total}] {}: {band} (raw {:.3} kN), impulse {:.3} m v ({:.0} s)",
-                o.point.name,
-                s.peak_contact_force_N * 1e-3,
-                s.impulse_ratio,
-                s.wall_time_s
-            )
-        }
+        Some(s) if o.status == "completed" => eprintln!(
+            "[{done}/{total}] {}: {} (raw {:.3} kN), impulse {:.3} m v ({:.0} s)",
+            o.point.name,
+            band_peak(s, false),
+            s.peak_contact_force_N * 1e-3,
+            s.impulse_ratio,
+            s.wall_time_s
+        ),
         _ => eprintln!(
             "[{done}/{total}] {}: FAILED: {}",
             o.point.name,
@@ -375,25 +380,7 @@ fn finish_run(
             hail::interrupt::EXIT_CODE
         );
     } else if !quiet {
-        // the 50 us band-limited peaks are the project's "peak force"; the
-        // raw contact peak is a few-microsecond particle spike
-        let band = match (
-            s.peak_contact_force_50us_N,
-            s.time_of_peak_50us_s,
-            s.peak_gauge_force_50us_N
-                .filter(|_| s.target != "rigid-wall"),
-        ) {
-            (Some(p), Some(t), Some(g)) => format!(
-                "peak force (50 us) {:.3} kN at {:.1} us, gauge {:.3} kN",
-                p * 1e-3,
-                t * 1e6,
-                g * 1e-3
-            ),
-            (Some(p), Some(t), None) => {
-                format!("peak force (50 us) {:.3} kN at {:.1} us", p * 1e-3, t * 1e6)
-            }
-            _ => "peak force (50 us) n/a: record shorter than 50 us".to_string(),
-        };
+        let band = band_peak(s, s.target != "rigid-wall");
         eprintln!(
             "completed: {band}; raw contact peak {:.3} kN at {:.1} us; impulse {:.4} N s ({:.3} m v); energy error {:.2e}; {} steps in {:.1} s",
             s.peak_contact_force_N * 1e-3,
