@@ -35,11 +35,8 @@ fn main() {
         cfg.ice.plasticity = v != 0.0;
     }
     if let Some(v) = env("ROT") {
-        cfg.lattice = match v as i64 {
-            0 => LatticeOrientation::Axes,
-            1 => LatticeOrientation::Diagonal,
-            _ => LatticeOrientation::Oblique,
-        };
+        cfg.lattice = LatticeOrientation::from_code(v as i32)
+            .expect("ROT: 0 oblique, 1 diagonal, 2 axes (the codes of sph.lattice)");
     }
     if let Some(v) = env("RS") {
         cfg.ice.rate_factor_scale = v;

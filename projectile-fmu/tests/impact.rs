@@ -85,8 +85,7 @@ fn peak_force_converges_within_10_percent() {
         let mut sim = Simulation::new(c.clone()).unwrap();
         let f = force_history(&mut sim, t_end, 1e-6);
         let (p, t) = sliding_peak(&f, 1e-6, win);
-        let early: Vec<f64> = f[..60].to_vec();
-        let (pe, te) = sliding_peak(&early, 1e-6, 1e-5);
+        let (pe, te) = sliding_peak(&f[..60], 1e-6, 1e-5);
         println!(
             "dx {:.3} mm, {} particles: 50 us peak {:.2} kN at {:.1} us; (10 us window, first 60 us: {:.2} kN at {:.1} us)",
             c.spacing * 1e3,

@@ -35,8 +35,6 @@ const SPACING: f64 = 0.004;
 const E_BAR: f64 = 70e9;
 const RHO_BAR: f64 = 2700.0;
 const GAUGE_X: f64 = 0.25;
-/// Bandwidth of the gauge comparison (s): the peak-force window.
-const GAUGE_WINDOW: f64 = PEAK_WINDOW;
 /// Largest allowed difference of the gauge and contact peak times (s).
 const PEAK_TIME_TOLERANCE: f64 = 20e-6;
 /// Bar diameter of the size series (m): wider than the crushed footprint of
@@ -79,7 +77,7 @@ fn gauge_reads_the_contact_force_delayed_by_x_over_c0() {
     assert_eq!(summary["status"], "completed");
     let f = out.join("forces.csv");
     let t = column(&f, "time_s");
-    let w = (GAUGE_WINDOW / (t[1] - t[0])).round() as usize;
+    let w = (PEAK_WINDOW / (t[1] - t[0])).round() as usize;
     let contact = moving_average(&column(&f, "contact_force_N"), w);
     let gauge = moving_average(&column(&f, "gauge_force_N"), w);
     let c0 = (E_BAR / RHO_BAR).sqrt();
@@ -111,7 +109,7 @@ fn gauge_reads_the_contact_force_delayed_by_x_over_c0() {
     println!(
         "{:.0} us band: peak contact {pc:.1} N at {:.1} us; gauge, {:.1} us earlier: {pg:.1} N at {:.1} us; \
          ratio {:.4}; impulse ratio {:.4}; relative rms misfit {:.3}",
-        GAUGE_WINDOW * 1e6,
+        PEAK_WINDOW * 1e6,
         tc * 1e6,
         delay * 1e6,
         tg * 1e6,
