@@ -2430,6 +2430,16 @@ impl<'a> Harness<'a> {
         let kind = *self.rng.pick(&[0, 1, 2, 3, 99, -1]);
         let null_val = self.rng.chance(0.15);
         let t = self.inst.as_ref().map_or(0.0, |i| i.sh.time);
+        // the status kind each getter answers; any other kind is discarded
+        let exp_for = |answered: c_int| {
+            gate.unwrap_or(if kind != answered {
+                Exp::Discard
+            } else if null_val {
+                Exp::BadArg("must not be NULL")
+            } else {
+                Exp::Ok
+            })
+        };
         match self.rng.below(5) {
             0 => {
                 let mut v: c_int = -7;
@@ -2440,15 +2450,7 @@ impl<'a> Harness<'a> {
                 };
                 // SAFETY: handle ours/null; p null or valid.
                 let st = unsafe { (self.f2().fmi2GetStatus)(h, kind, p) };
-                let exp = gate.unwrap_or(if kind == 0 {
-                    if null_val {
-                        Exp::BadArg("must not be NULL")
-                    } else {
-                        Exp::Ok
-                    }
-                } else {
-                    Exp::Discard
-                });
+                let exp = exp_for(0);
                 self.check("fmi2GetStatus", format!("(kind {kind})"), st, exp);
                 if exp == Exp::Ok && v != 0 {
                     self.fail(&format!(
@@ -2465,15 +2467,7 @@ impl<'a> Harness<'a> {
                 };
                 // SAFETY: as above.
                 let st = unsafe { (self.f2().fmi2GetRealStatus)(h, kind, p) };
-                let exp = gate.unwrap_or(if kind == 2 {
-                    if null_val {
-                        Exp::BadArg("must not be NULL")
-                    } else {
-                        Exp::Ok
-                    }
-                } else {
-                    Exp::Discard
-                });
+                let exp = exp_for(2);
                 self.check("fmi2GetRealStatus", format!("(kind {kind})"), st, exp);
                 if exp == Exp::Ok && v != t {
                     self.fail(&format!(
@@ -2490,15 +2484,7 @@ impl<'a> Harness<'a> {
                 };
                 // SAFETY: as above.
                 let st = unsafe { (self.f2().fmi2GetBooleanStatus)(h, kind, p) };
-                let exp = gate.unwrap_or(if kind == 3 {
-                    if null_val {
-                        Exp::BadArg("must not be NULL")
-                    } else {
-                        Exp::Ok
-                    }
-                } else {
-                    Exp::Discard
-                });
+                let exp = exp_for(3);
                 self.check("fmi2GetBooleanStatus", format!("(kind {kind})"), st, exp);
                 if exp == Exp::Ok && v != 0 {
                     self.fail(&format!(
