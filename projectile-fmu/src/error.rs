@@ -43,3 +43,20 @@ impl SphError {
         }
     }
 }
+
+impl From<materials::MaterialError> for SphError {
+    fn from(e: materials::MaterialError) -> Self {
+        match e {
+            materials::MaterialError::Invalid {
+                field,
+                value,
+                allowed,
+            } => SphError::Invalid {
+                field,
+                value,
+                allowed,
+            },
+            materials::MaterialError::Io(m) => SphError::Io(m),
+        }
+    }
+}

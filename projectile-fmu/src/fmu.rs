@@ -513,7 +513,7 @@ impl FmuModel for ProjectileModel {
     }
 
     fn new(config: Self::Config) -> Result<Self, ModelError> {
-        config.ice.validate().map_err(map_err)?;
+        config.ice.validate().map_err(|e| map_err(e.into()))?;
         let (_, ids) = table(&config);
         Ok(ProjectileModel {
             cfg: config,

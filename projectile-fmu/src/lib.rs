@@ -13,9 +13,9 @@
 //!
 //! Modules, one concern each: [`kernel`] (quintic, cubic, Wendland behind
 //! [`kernel::Kernel`]), [`particles`] (structure of arrays, lattice sphere),
-//! [`neighbours`] (cell list + Verlet list), [`material`]
-//! ([`material::ConstitutiveModel`], Tippmann, elastic), [`ice`] (the model
-//! file), [`forces`] (pair loops), [`contact`], [`timestep`], [`integrator`],
+//! [`neighbours`] (cell list + Verlet list), [`material`] (re-export of the
+//! shared `materials` crate: [`material::ConstitutiveModel`], Tippmann,
+//! elastic), [`ice`] (the model file), [`forces`] (pair loops), [`contact`], [`timestep`], [`integrator`],
 //! [`diagnostics`], [`vtk`], [`simulation`] (the step), [`run`], [`fmu`].
 //!
 //! # Using the library
@@ -52,10 +52,8 @@ pub mod diagnostics;
 pub mod error;
 pub mod fmu;
 pub mod forces;
-pub mod ice;
 pub mod integrator;
 pub mod kernel;
-pub mod material;
 pub mod neighbours;
 pub mod particles;
 pub mod run;
@@ -64,7 +62,12 @@ pub mod timestep;
 pub mod vtk;
 
 pub use error::SphError;
-pub use ice::IceModel;
+/// The constitutive models, from the shared `materials` crate (the same
+/// ones the explicit-FE hailstone uses).
+pub use materials as material;
+/// The ice model file, from the shared `materials` crate.
+pub use materials::ice;
+pub use materials::IceModel;
 pub use simulation::{SimConfig, Simulation};
 
 // The FMI 2.0 / 3.0 entry points of projectile.fmu.

@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Symmetric tensor storage order: `[xx, yy, zz, xy, yz, zx]`.
-pub type Sym = [f64; 6];
+/// Symmetric tensor storage order: `[xx, yy, zz, xy, yz, zx]` (the shared one).
+pub use materials::Sym;
 /// 3-vector.
 pub type V3 = [f64; 3];
 

@@ -198,7 +198,7 @@ impl SimConfig {
                 "must be in (0, 100]",
             ));
         }
-        self.ice.validate()
+        Ok(self.ice.validate()?)
     }
 
     /// Smoothing length (m).

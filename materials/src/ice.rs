@@ -1,7 +1,7 @@
 //! The ice model file (`models/ice/tippmann.toml`): values and tables of the
 //! Tippmann model, read with serde and validated.
 
-use crate::error::SphError;
+use crate::error::MaterialError;
 use serde::{Deserialize, Serialize};
 
 /// The default model file, compiled in.
@@ -71,17 +71,17 @@ impl Default for IceModel {
 
 impl IceModel {
     /// Parse and validate a model file.
-    pub fn from_toml(text: &str) -> Result<Self, SphError> {
+    pub fn from_toml(text: &str) -> Result<Self, MaterialError> {
         let m: IceModel =
-            toml::from_str(text).map_err(|e| SphError::Io(format!("ice model file: {e}")))?;
+            toml::from_str(text).map_err(|e| MaterialError::Io(format!("ice model file: {e}")))?;
         m.validate()?;
         Ok(m)
     }
 
     /// Read and validate a model file from disk.
-    pub fn from_file(path: &std::path::Path) -> Result<Self, SphError> {
+    pub fn from_file(path: &std::path::Path) -> Result<Self, MaterialError> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| SphError::Io(format!("{}: {e}", path.display())))?;
+            .map_err(|e| MaterialError::Io(format!("{}: {e}", path.display())))?;
         Self::from_toml(&text)
     }
 
@@ -96,12 +96,12 @@ impl IceModel {
     }
 
     /// Check every value; the error names the field and what is allowed.
-    pub fn validate(&self) -> Result<(), SphError> {
+    pub fn validate(&self) -> Result<(), MaterialError> {
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(SphError::invalid(name, v, "must be finite and > 0"))
+                Err(MaterialError::invalid(name, v, "must be finite and > 0"))
             }
         };
         pos("ice.E", self.e)?;
@@ -109,10 +109,14 @@ impl IceModel {
         pos("ice.sigma0", self.sigma0)?;
         pos("ice.p_max", self.p_max)?;
         if !(self.nu > -1.0 && self.nu < 0.5) {
-            return Err(SphError::invalid("ice.nu", self.nu, "must be in (-1, 0.5)"));
+            return Err(MaterialError::invalid(
+                "ice.nu",
+                self.nu,
+                "must be in (-1, 0.5)",
+            ));
         }
         if !(self.rate_factor_scale.is_finite() && self.rate_factor_scale >= 0.0) {
-            return Err(SphError::invalid(
+            return Err(MaterialError::invalid(
                 "ice.rate_factor_scale",
                 self.rate_factor_scale,
                 "must be finite and >= 0",
@@ -135,14 +139,14 @@ impl IceModel {
             f64::MIN_POSITIVE,
         )?;
         if r.factor.windows(2).any(|w| w[1] < w[0]) {
-            return Err(SphError::invalid(
+            return Err(MaterialError::invalid(
                 "ice.rate.factor",
                 format!("{:?}", r.factor),
                 "must be non-decreasing in rate (the return mapping needs a monotone yield)",
             ));
         }
         if h.factor.windows(2).any(|w| w[1] < w[0]) {
-            return Err(SphError::invalid(
+            return Err(MaterialError::invalid(
                 "ice.hardening.factor",
                 format!("{:?}", h.factor),
                 "must be non-decreasing (softening is not supported)",
@@ -152,33 +156,33 @@ impl IceModel {
     }
 }
 
-fn table(xn: &str, x: &[f64], yn: &str, y: &[f64], xmin: f64) -> Result<(), SphError> {
+fn table(xn: &str, x: &[f64], yn: &str, y: &[f64], xmin: f64) -> Result<(), MaterialError> {
     if x.is_empty() {
-        return Err(SphError::invalid(xn, "[]", "needs at least one row"));
+        return Err(MaterialError::invalid(xn, "[]", "needs at least one row"));
     }
     if x.len() != y.len() {
-        return Err(SphError::invalid(
+        return Err(MaterialError::invalid(
             yn,
             format!("{} values", y.len()),
             &format!("must have as many values as {xn} ({})", x.len()),
         ));
     }
     if x.iter().any(|v| !v.is_finite() || *v < xmin) {
-        return Err(SphError::invalid(
+        return Err(MaterialError::invalid(
             xn,
             format!("{x:?}"),
             &format!("values must be finite and >= {xmin:e}"),
         ));
     }
     if x.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(SphError::invalid(
+        return Err(MaterialError::invalid(
             xn,
             format!("{x:?}"),
             "must be strictly increasing",
         ));
     }
     if y.iter().any(|v| !v.is_finite() || *v <= 0.0) {
-        return Err(SphError::invalid(
+        return Err(MaterialError::invalid(
             yn,
             format!("{y:?}"),
             "values must be finite and > 0",

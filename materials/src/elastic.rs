@@ -1,7 +1,8 @@
 //! Linear (hypo)elastic solid, for verification: `p = K ln(rho/rho0)`,
 //! Jaumann rate of `S = 2G eps_dev`.
 
-use super::{jaumann_trial, pressure, ConstitutiveModel, MatState};
+use crate::constitutive::{pressure, ConstitutiveModel, MatState};
+use crate::tensor::jaumann_trial;
 use serde::{Deserialize, Serialize};
 
 /// Isotropic linear elastic material.

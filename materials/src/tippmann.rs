@@ -6,11 +6,11 @@
 //! permanent hydrostatic tensile cut-off: once `-p >= p_max` the point keeps
 //! only compressive pressure `max(0, p)` and no deviatoric stress.
 
-use super::{
-    ddot, dev_energy_density, dev_rate, jaumann_trial, pressure, vol_energy_per_mass,
-    ConstitutiveModel, MatState,
+use crate::constitutive::{
+    dev_energy_density, pressure, vol_energy_per_mass, ConstitutiveModel, MatState,
 };
 use crate::ice::IceModel;
+use crate::tensor::{ddot, dev_rate, jaumann_trial};
 use serde::{Deserialize, Serialize};
 
 /// The Tippmann model, ready to evaluate.

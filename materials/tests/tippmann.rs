@@ -1,7 +1,6 @@
 //! Tippmann model against hand calculations (data.md section 1).
 
-use projectile_fmu::ice::IceModel;
-use projectile_fmu::material::{von_mises, ConstitutiveModel, MatState, Tippmann};
+use materials::{von_mises, ConstitutiveModel, IceModel, MatState, Tippmann};
 
 fn ice() -> IceModel {
     IceModel::default()
@@ -164,7 +163,7 @@ fn failure_switch_is_permanent() {
 
 #[test]
 fn model_file_validation_names_the_field() {
-    let good = projectile_fmu::ice::DEFAULT_ICE_TOML;
+    let good = materials::ice::DEFAULT_ICE_TOML;
     assert!(IceModel::from_toml(good).is_ok());
     let bad = good.replace("nu = 0.33", "nu = 0.6");
     let e = IceModel::from_toml(&bad).unwrap_err().to_string();

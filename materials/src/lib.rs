@@ -1,0 +1,35 @@
+//! `materials`: the constitutive models of the hail co-simulation, in one
+//! place for every solver that needs them.
+//!
+//! The Tippmann ice model (elastic - von Mises plastic with a rate-dependent
+//! yield - permanent hydrostatic tensile failure; Tippmann, Kim & Rhymer
+//! 2013; reference document section 3.2) is used by the SPH hailstone
+//! (`projectile-fmu`) and by the explicit-FE hailstone of the solid-phase
+//! check (`fe`), so both solve the same continuum model from the same
+//! model file (`models/ice/tippmann.toml`, [`ice::IceModel`]).
+//!
+//! The models are written in the rate form of updated-Lagrangian solids: a
+//! solver hands a material point its current density and velocity gradient
+//! `L = dv/dx` over a step `dt`; the model integrates the hypoelastic
+//! Jaumann stress rate (Libersky & Petschek 1991, eq. 8) and returns the
+//! stress ([`ConstitutiveModel::update`]).
+//!
+//! Modules: [`tensor`] (symmetric tensors, Jaumann trial stress),
+//! [`constitutive`] (the trait, the point state, pressure and energies),
+//! [`tippmann`], [`elastic`], [`ice`] (the model file), [`error`].
+
+pub mod constitutive;
+pub mod elastic;
+pub mod error;
+pub mod ice;
+pub mod tensor;
+pub mod tippmann;
+
+pub use constitutive::{
+    dev_energy_density, pressure, vol_energy_per_mass, ConstitutiveModel, MatState, Material,
+};
+pub use elastic::Elastic;
+pub use error::MaterialError;
+pub use ice::IceModel;
+pub use tensor::{ddot, dev_rate, jaumann_trial, von_mises, Sym};
+pub use tippmann::Tippmann;
