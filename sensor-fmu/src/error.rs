@@ -36,5 +36,24 @@ impl BarError {
     }
 }
 
+impl From<fe::FeError> for BarError {
+    fn from(e: fe::FeError) -> Self {
+        match e {
+            fe::FeError::OutOfRange {
+                name,
+                value,
+                allowed,
+            } => BarError::OutOfRange {
+                name,
+                value,
+                allowed,
+            },
+            fe::FeError::Mesh(m) => BarError::Mesh(m),
+            fe::FeError::Unstable { time, message } => BarError::Unstable { time, message },
+            fe::FeError::Input(m) => BarError::Input(m),
+        }
+    }
+}
+
 /// Result alias of the crate.
 pub type Result<T> = std::result::Result<T, BarError>;

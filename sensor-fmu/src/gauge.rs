@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::element::HexGeometry;
 use crate::mesh::Mesh;
+use fe::hex8::HexGeometry;
 
 /// A gauge station: the elements around the plane `z = -x` with their weights.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

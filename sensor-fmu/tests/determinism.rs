@@ -29,8 +29,10 @@ fn drive(bar: &mut Bar, from: usize, to: usize) {
 
 fn bits(bar: &Bar) -> Vec<u64> {
     let s = bar.state();
-    s.u.iter()
-        .chain(&s.v)
+    s.solid
+        .u
+        .iter()
+        .chain(&s.solid.v)
         .map(|x| x.to_bits())
         .chain([bar.gauge_force().to_bits(), bar.energies().strain.to_bits()])
         .collect()

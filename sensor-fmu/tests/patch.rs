@@ -5,7 +5,7 @@
 
 use sensor_fmu::element::{internal_forces, HexGeometry};
 use sensor_fmu::material::{LinearElastic, Material};
-use sensor_fmu::{Bar, BarParams, Mesh, SectionDivisions};
+use sensor_fmu::{Bar, BarParams, SectionDivisions};
 
 /// Deterministic pseudo-random numbers in [-1, 1).
 struct Lcg(u64);
@@ -40,9 +40,9 @@ fn exact_strain() -> [f64; 6] {
         A[0][0],
         A[1][1],
         A[2][2],
-        0.5 * (A[1][2] + A[2][1]),
-        0.5 * (A[0][2] + A[2][0]),
         0.5 * (A[0][1] + A[1][0]),
+        0.5 * (A[1][2] + A[2][1]),
+        0.5 * (A[2][0] + A[0][2]),
     ]
 }
 
@@ -72,6 +72,7 @@ fn single_distorted_element() {
         &g,
         0.1 * mat.p_wave_modulus() * g.volume * g.bb,
         &mat,
+        &mut (),
         &us,
         &mut f,
     );
@@ -96,7 +97,7 @@ fn single_distorted_element() {
 #[test]
 fn patch_of_distorted_elements() {
     // a short O-grid bar with every interior node moved at random
-    let base = Mesh::cylinder(0.02, 0.02, SectionDivisions { core: 2, radial: 2 }, 4);
+    let base = sensor_fmu::mesh::cylinder(0.02, 0.02, SectionDivisions { core: 2, radial: 2 }, 4);
     let face = sensor_fmu::boundary::end_face(&base, true).unwrap();
     let far = sensor_fmu::boundary::end_face(&base, false).unwrap();
     let mut boundary = vec![false; base.nodes.len()];
@@ -151,7 +152,7 @@ fn patch_of_distorted_elements() {
     let e = bar.energies();
     // exact strain energy of the homogeneous state: V sigma:eps / 2
     let mat = LinearElastic::ALUMINIUM;
-    let s = mat.stress(&ex);
+    let s = mat.stress(&ex, &mut ());
     let w = 0.5
         * (s[0] * ex[0]
             + s[1] * ex[1]

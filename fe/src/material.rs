@@ -1,20 +1,37 @@
-//! Materials of the bar. A [`Material`] maps the small strain of an element
-//! to its Cauchy stress; the linear elastic one is the reference model's
-//! aluminium (reference document section 3.3, data.md section 2).
+//! Small-strain materials of the explicit FE solids. A [`Material`] maps
+//! the small strain of an element to its Cauchy stress, with a history
+//! state per element ([`Material::State`]: `()` for elasticity, damage
+//! variables for a damaging ply). The linear elastic one is the reference
+//! model's aluminium (reference document section 3.3, data.md section 2).
+//! Finite-strain, rate-form models (the ice) live in the `materials` crate.
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{BarError, Result};
+use crate::error::{FeError, Result};
+pub use materials::Sym;
 
-/// Symmetric tensor in Voigt order `[xx, yy, zz, yz, xz, xy]`. Shear
-/// components of strains are the tensor components (not engineering shear).
-pub type Sym = [f64; 6];
-
-/// A material law for the one-point element. Stateless for now: a material
-/// with history (plasticity, damage) will add a per-element state type.
+/// A material law for the one-point element (small strain, total form).
+/// Tensors are [`Sym`], `[xx, yy, zz, xy, yz, zx]` with tensor (not
+/// engineering) shear components.
 pub trait Material: Send + Sync {
-    /// Stress from the small strain tensor (tensor shear components).
-    fn stress(&self, strain: &Sym) -> Sym;
+    /// History of one element (damage variables, ...); `()` when there is none.
+    type State: Copy
+        + Default
+        + Send
+        + Sync
+        + std::fmt::Debug
+        + PartialEq
+        + Serialize
+        + serde::de::DeserializeOwned;
+    /// Stress from the small strain tensor. A material with history updates
+    /// `state` from the strain; the solver calls this once per step and
+    /// element, and keeps the state between steps.
+    fn stress(&self, strain: &Sym, state: &mut Self::State) -> Sym;
+    /// Energy dissipated so far by the history (J/m^3), for the energy
+    /// balance; zero for a material without history.
+    fn dissipated(&self, _state: &Self::State) -> f64 {
+        0.0
+    }
     /// Mass density (kg/m^3).
     fn density(&self) -> f64;
     /// Dilatational (P-wave) modulus `lambda + 2 G` (Pa), which sets the
@@ -60,16 +77,25 @@ impl LinearElastic {
     };
 
     /// Check the constants: E > 0, -1 < nu < 0.5, rho > 0, all finite.
-    pub fn validate(&self) -> Result<()> {
+    /// Errors name the field as `{prefix}.E_Pa` etc.
+    pub fn validate(&self, prefix: &str) -> Result<()> {
         if !(self.E_Pa.is_finite() && self.E_Pa > 0.0) {
-            return Err(BarError::range("bar.E_Pa", self.E_Pa, "> 0 Pa"));
+            return Err(FeError::range(
+                &format!("{prefix}.E_Pa"),
+                self.E_Pa,
+                "> 0 Pa",
+            ));
         }
         if !(self.nu > -1.0 && self.nu < 0.5) {
-            return Err(BarError::range("bar.nu", self.nu, "(-1, 0.5)"));
+            return Err(FeError::range(
+                &format!("{prefix}.nu"),
+                self.nu,
+                "(-1, 0.5)",
+            ));
         }
         if !(self.rho_kgpm3.is_finite() && self.rho_kgpm3 > 0.0) {
-            return Err(BarError::range(
-                "bar.rho_kgpm3",
+            return Err(FeError::range(
+                &format!("{prefix}.rho_kgpm3"),
                 self.rho_kgpm3,
                 "> 0 kg/m^3",
             ));
@@ -112,8 +138,9 @@ impl LinearElastic {
 }
 
 impl Material for PreparedElastic {
+    type State = ();
     #[inline(always)]
-    fn stress(&self, e: &Sym) -> Sym {
+    fn stress(&self, e: &Sym, _: &mut ()) -> Sym {
         let p = self.lambda * (e[0] + e[1] + e[2]);
         let g2 = self.two_g;
         [
@@ -137,8 +164,9 @@ impl Material for PreparedElastic {
 }
 
 impl Material for LinearElastic {
+    type State = ();
     #[inline(always)]
-    fn stress(&self, e: &Sym) -> Sym {
+    fn stress(&self, e: &Sym, _: &mut ()) -> Sym {
         let lam = self.lambda();
         let g2 = 2.0 * self.shear_modulus();
         let p = lam * (e[0] + e[1] + e[2]);

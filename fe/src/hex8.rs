@@ -8,11 +8,17 @@
 //! - T. Belytschko, W. K. Liu, B. Moran, "Nonlinear Finite Elements for
 //!   Continua and Structures", Wiley 2000, section 8.7 (below "BLM").
 //!
-//! Small-strain, total formulation: the element works on the nodal
-//! displacements `u` from the reference configuration. For the bar (strains
-//! of order 1e-4) geometric nonlinearity is negligible, and the total form
-//! makes the nodal forces an exact linear function of `u`, so strain and
-//! hourglass energies are exact quadratic forms and the state is just `u, v`.
+//! [`HexGeometry`] is the element's geometry (uniform-strain gradient
+//! operator, hourglass vectors, volume, lumped-mass weights) for any nodal
+//! coordinates. [`internal_forces`] is the small-strain, total-formulation
+//! kernel: it works on the nodal displacements `u` from the reference
+//! configuration. For the bar and the plate (strains of order 1e-4 to 1e-2)
+//! geometric nonlinearity is negligible, and the total form makes the nodal
+//! forces of an elastic body an exact linear function of `u`, so strain and
+//! hourglass energies are exact quadratic forms and the state is just `u, v`
+//! (plus the material history).
+//!
+//! Tensors are [`Sym`] = `[xx, yy, zz, xy, yz, zx]`, tensor shear components.
 //!
 //! Node numbering (natural coordinates xi, eta, zeta of node I):
 //! nodes 0-3 are the face zeta = -1 counter-clockwise seen from zeta = +1,
@@ -236,18 +242,10 @@ impl HexGeometry {
         })
     }
 
-    /// Small strain (tensor components, Voigt) of nodal displacements `u`.
+    /// Small strain (tensor components, [`Sym`] order) of nodal displacements `u`.
     #[inline(always)]
     pub fn strain(&self, u: &[[f64; 3]; 8]) -> Sym {
-        let h = self.grad(u);
-        [
-            h[0][0],
-            h[1][1],
-            h[2][2],
-            0.5 * (h[1][2] + h[2][1]),
-            0.5 * (h[0][2] + h[2][0]),
-            0.5 * (h[0][1] + h[1][0]),
-        ]
+        small_strain(&self.grad(u))
     }
 
     /// Displacement gradient `H_ij = du_i/dx_j = u_iI B_jI`.
@@ -291,6 +289,19 @@ pub struct ElementEval {
     pub jacobian_ratio: f64,
 }
 
+/// `sym(H)` of a displacement gradient, in [`Sym`] order `[xx, yy, zz, xy, yz, zx]`.
+#[inline(always)]
+pub fn small_strain(h: &[[f64; 3]; 3]) -> Sym {
+    [
+        h[0][0],
+        h[1][1],
+        h[2][2],
+        0.5 * (h[0][1] + h[1][0]),
+        0.5 * (h[1][2] + h[2][1]),
+        0.5 * (h[2][0] + h[0][2]),
+    ]
+}
+
 #[inline(always)]
 fn dot8(a: &[f64; 8], b: &[f64; 8]) -> f64 {
     // pairwise order, the same on every call (vectorises as 2/4-wide lanes)
@@ -302,7 +313,8 @@ fn dot8(a: &[f64; 8], b: &[f64; 8]) -> f64 {
 }
 
 /// Internal (resisting) nodal forces of one element. Displacements and
-/// forces are laid out by component: `u[i][I]`, `f[8 i + I]`.
+/// forces are laid out by component: `u[i][I]`, `f[8 i + I]`. The material's
+/// history `state` is updated from the element's strain.
 ///
 /// `f_iI = V sigma_ij B_jI` (BLM eq. 4.5.23 at the one point) plus the
 /// stiffness-form hourglass resistance `f_iI += k gamma_aI q_ai`,
@@ -315,6 +327,7 @@ pub fn internal_forces<M: Material>(
     g: &HexGeometry,
     k_hg: f64,
     mat: &M,
+    state: &mut M::State,
     u: &[[f64; 8]; 3],
     f: &mut [f64; 24],
 ) -> ElementEval {
@@ -324,15 +337,8 @@ pub fn internal_forces<M: Material>(
             h[i][j] = dot8(&u[i], &g.b[j]);
         }
     }
-    let eps = [
-        h[0][0],
-        h[1][1],
-        h[2][2],
-        0.5 * (h[1][2] + h[2][1]),
-        0.5 * (h[0][2] + h[2][0]),
-        0.5 * (h[0][1] + h[1][0]),
-    ];
-    let s = mat.stress(&eps);
+    let eps = small_strain(&h);
+    let s = mat.stress(&eps, state);
     let jr = det3(&[
         [1.0 + h[0][0], h[0][1], h[0][2]],
         [h[1][0], 1.0 + h[1][1], h[1][2]],
@@ -357,9 +363,9 @@ pub fn internal_forces<M: Material>(
     let kh = 0.125 * k_hg;
     // V sigma (full 3x3) minus the hourglass part along B
     let mut sv = [
-        [v * s[0], v * s[5], v * s[4]],
-        [v * s[5], v * s[1], v * s[3]],
-        [v * s[4], v * s[3], v * s[2]],
+        [v * s[0], v * s[3], v * s[5]],
+        [v * s[3], v * s[1], v * s[4]],
+        [v * s[5], v * s[4], v * s[2]],
     ];
     let mut kq = [[0.0; 3]; 4];
     for al in 0..4 {
@@ -449,12 +455,12 @@ mod tests {
         let m = LinearElastic::ALUMINIUM.prepare();
         let k = 1e8;
         let mut f = [0.0; 24];
-        let ev = internal_forces(&g, k, &m, &u, &mut f);
+        let ev = internal_forces(&g, k, &m, &mut (), &u, &mut f);
         // reference: f = V sigma B + k gamma^T gamma u
         let ua: [[f64; 3]; 8] = std::array::from_fn(|a| [u[0][a], u[1][a], u[2][a]]);
-        let s = m.stress(&g.strain(&ua));
+        let s = m.stress(&g.strain(&ua), &mut ());
         let q = g.hourglass_modes(&ua);
-        let sm = [[s[0], s[5], s[4]], [s[5], s[1], s[3]], [s[4], s[3], s[2]]];
+        let sm = [[s[0], s[3], s[5]], [s[3], s[1], s[4]], [s[5], s[4], s[2]]];
         let mut qq = 0.0;
         for row in q.iter() {
             for c in row {
