@@ -15,7 +15,7 @@ use crate::boundary::{end_face, Face, FarEnd};
 use crate::energy::Energies;
 use crate::error::{BarError, Result};
 use crate::gauge::Gauge;
-use crate::mesh::{cylinder, Mesh, SectionDivisions};
+use crate::mesh::{cylinder_part, Mesh, SectionDivisions, Symmetry};
 use fe::hex8::HexGeometry;
 use fe::material::{LinearElastic, Material, PreparedElastic};
 use fe::{ExplicitSolid, SolidParams, SolidState};
@@ -48,6 +48,11 @@ pub struct BarParams {
     pub hourglass_coefficient: f64,
     /// Safety factor on the stable time step. Default 0.9.
     pub dt_safety: f64,
+    /// The whole bar (default) or its quarter with symmetry conditions
+    /// (normal impacts on the axis). Scalar read-outs (gauge, face force,
+    /// energies, mass, load) are always for the whole bar; the surface
+    /// arrays are those of the modelled part.
+    pub symmetry: Symmetry,
 }
 
 impl Default for BarParams {
@@ -62,6 +67,7 @@ impl Default for BarParams {
             gauge_distance_m: 0.25,
             hourglass_coefficient: 0.3,
             dt_safety: 0.9,
+            symmetry: Symmetry::None,
         }
     }
 }
@@ -102,7 +108,7 @@ impl BarParams {
                 &format!("{lo}..={hi}"),
             ));
         }
-        self.section.validate()?;
+        self.section.validate_for(self.symmetry)?;
         self.material.validate("bar")?;
         check(
             "bar.hourglass_coefficient",
@@ -155,6 +161,8 @@ pub struct Bar {
     gauge: Gauge,
     surface_f: Vec<f64>,
     load: f64,
+    /// Copies of the modelled part that make the whole bar (1, or 4 for a quarter).
+    copies: f64,
 }
 
 /// The contact surface (docs/interface.md).
@@ -174,11 +182,12 @@ impl Bar {
     /// Build the generated O-grid bar from its parameters.
     pub fn new(params: BarParams) -> Result<Bar> {
         params.validate()?;
-        let mesh = cylinder(
+        let mesh = cylinder_part(
             params.diameter_m,
             params.length_m,
             params.section,
             params.elements_along,
+            params.symmetry,
         );
         Bar::build(mesh, params)
     }
@@ -239,6 +248,22 @@ impl Bar {
                 }
             }
         }
+        if params.symmetry == Symmetry::Quarter {
+            // symmetry planes x = 0 and y = 0: no normal displacement
+            let on_plane: Vec<[bool; 2]> = solid
+                .mesh()
+                .nodes
+                .iter()
+                .map(|p| [p[0] == 0.0, p[1] == 0.0])
+                .collect();
+            for (n, on) in on_plane.iter().enumerate() {
+                for dir in 0..2 {
+                    if on[dir] {
+                        solid.fix(n as u32, dir);
+                    }
+                }
+            }
+        }
         solid.set_loaded_nodes(&face.nodes);
         let mesh = solid.mesh();
         let surface_x0 = face
@@ -254,6 +279,7 @@ impl Bar {
             face.area,
         );
         let nf = face.nodes.len();
+        let copies = params.symmetry.copies();
         Ok(Bar {
             params,
             solid,
@@ -262,6 +288,7 @@ impl Bar {
             gauge,
             surface_f: vec![0.0; 3 * nf],
             load: 0.0,
+            copies,
             face,
         })
     }
@@ -275,7 +302,7 @@ impl Bar {
             let share = self.face.node_area[k] / a;
             fe[3 * n] = self.surface_f[3 * k];
             fe[3 * n + 1] = self.surface_f[3 * k + 1];
-            fe[3 * n + 2] = self.surface_f[3 * k + 2] - self.load * share;
+            fe[3 * n + 2] = self.surface_f[3 * k + 2] - self.load / self.copies * share;
         }
     }
 
@@ -303,8 +330,9 @@ impl Bar {
         Ok(())
     }
 
-    /// Set the load resultant (N, compressive positive), applied as a
-    /// uniform pressure over the face and added to the surface forces.
+    /// Set the load resultant on the whole bar (N, compressive positive),
+    /// applied as a uniform pressure over the face and added to the surface
+    /// forces.
     pub fn set_load(&mut self, force: f64) -> Result<()> {
         if !force.is_finite() {
             return Err(BarError::Input(format!("load {force}")));
@@ -347,7 +375,8 @@ impl Bar {
         }
     }
 
-    /// Gauge reading `E A <eps_zz>` at the gauge station (N, compressive positive).
+    /// Gauge reading `E A <eps_zz>` at the gauge station (N, compressive
+    /// positive), for the whole bar.
     pub fn gauge_force(&self) -> f64 {
         self.read_gauge(&self.gauge)
     }
@@ -363,27 +392,37 @@ impl Bar {
         )
     }
 
-    /// Read a gauge made by [`Bar::gauge_at`].
+    /// Read a gauge made by [`Bar::gauge_at`] (whole bar).
     pub fn read_gauge(&self, g: &Gauge) -> f64 {
-        g.read(
-            self.solid.mesh(),
-            self.solid.geometry(),
-            self.solid.displacements(),
-        )
+        self.copies
+            * g.read(
+                self.solid.mesh(),
+                self.solid.geometry(),
+                self.solid.displacements(),
+            )
     }
 
-    /// Total compressive force on the face, `-sum f_z + load` (N).
+    /// Total compressive force on the face of the whole bar, `-sum f_z + load` (N).
     pub fn interface_force(&self) -> f64 {
         let mut s = 0.0;
         for k in 0..self.face.nodes.len() {
             s -= self.surface_f[3 * k + 2];
         }
-        s + self.load
+        self.copies * s + self.load
     }
 
-    /// Energies at the current time.
+    /// Energies of the whole bar at the current time.
     pub fn energies(&self) -> Energies {
-        self.solid.energies()
+        let e = self.solid.energies();
+        let c = self.copies;
+        Energies {
+            kinetic: c * e.kinetic,
+            strain: c * e.strain,
+            hourglass: c * e.hourglass,
+            external_work: c * e.external_work,
+            boundary_loss: c * e.boundary_loss,
+            dissipated: c * e.dissipated,
+        }
     }
 
     /// Current time (s).
@@ -418,13 +457,17 @@ impl Bar {
     pub fn element_count(&self) -> usize {
         self.solid.element_count()
     }
-    /// Section area of the face (m^2).
+    /// Section area of the whole bar's face (m^2).
     pub fn section_area(&self) -> f64 {
-        self.face.area
+        self.copies * self.face.area
     }
-    /// Total mass (kg).
+    /// Total mass of the whole bar (kg).
     pub fn total_mass(&self) -> f64 {
-        self.solid.total_mass()
+        self.copies * self.solid.total_mass()
+    }
+    /// The modelled part (whole bar or quarter).
+    pub fn symmetry(&self) -> Symmetry {
+        self.params.symmetry
     }
     /// The material.
     pub fn material(&self) -> &LinearElastic {

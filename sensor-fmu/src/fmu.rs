@@ -13,7 +13,7 @@ use crate::bar::{ranges, Bar, BarParams};
 use crate::boundary::FarEnd;
 use crate::error::BarError;
 use crate::material::LinearElastic;
-use crate::mesh::SectionDivisions;
+use crate::mesh::{SectionDivisions, Symmetry};
 
 /// Build-time configuration of sensor.fmu (`resources/config.toml`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -23,6 +23,10 @@ pub struct SensorConfig {
     /// `Nn = (core + 1)^2 + 4 core radial` and `Nf = core^2 + 4 core radial`.
     /// Default 4 x 4: Nn = 89, Nf = 80, 80 elements per section.
     pub section_divisions: SectionDivisions,
+    /// The whole bar (`"none"`, default) or its quarter with symmetry
+    /// conditions (`"quarter"`, normal impacts; needs an even `core`): it
+    /// sets the interface sizes too. Scalar outputs are for the whole bar.
+    pub symmetry: Symmetry,
 }
 
 /// Range of the material constants offered in modelDescription.
@@ -58,8 +62,8 @@ struct Ids {
 
 fn table(cfg: &SensorConfig) -> (VariableTable, Ids) {
     let d = BarParams::default();
-    let nn = cfg.section_divisions.nodes();
-    let nf = cfg.section_divisions.elements();
+    let nn = cfg.section_divisions.nodes_for(cfg.symmetry);
+    let nf = cfg.section_divisions.elements_for(cfg.symmetry);
     let mut t = VariableTable::new();
     let ids = Ids {
         diameter: t
@@ -315,6 +319,7 @@ impl SensorModel {
                 ranges::HOURGLASS,
             )?,
             dt_safety: real_in(io, i.dt_safety, "bar.dt_safety", ranges::DT_SAFETY)?,
+            symmetry: self.config.symmetry,
         })
     }
 
@@ -368,7 +373,7 @@ impl FmuModel for SensorModel {
     fn new(config: SensorConfig) -> Result<Self, ModelError> {
         config
             .section_divisions
-            .validate()
+            .validate_for(config.symmetry)
             .map_err(to_model_error)?;
         let (_, ids) = table(&config);
         Ok(SensorModel {

@@ -128,12 +128,117 @@ pub fn section(diameter: f64, div: SectionDivisions) -> (Vec<[f64; 2]>, Vec<[u32
     (nodes, quads)
 }
 
+/// Which part of the bar is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Symmetry {
+    /// The whole bar.
+    #[default]
+    None,
+    /// The quarter `x >= 0, y >= 0`, with symmetry conditions on the
+    /// planes `x = 0` (no x-displacement) and `y = 0` (no y-displacement),
+    /// for a normal impact on the axis. Needs an even `core`.
+    Quarter,
+}
+
+impl Symmetry {
+    /// How many copies of the model make the whole bar (1 or 4).
+    pub fn copies(self) -> f64 {
+        match self {
+            Symmetry::None => 1.0,
+            Symmetry::Quarter => 4.0,
+        }
+    }
+}
+
+impl SectionDivisions {
+    /// Quadrilaterals per cross-section of the modelled part.
+    pub fn elements_for(&self, sym: Symmetry) -> usize {
+        match sym {
+            Symmetry::None => self.elements(),
+            Symmetry::Quarter => self.elements() / 4,
+        }
+    }
+    /// Nodes per cross-section of the modelled part (the interface `Nn`).
+    pub fn nodes_for(&self, sym: Symmetry) -> usize {
+        match sym {
+            Symmetry::None => self.nodes(),
+            // the core quarter (n/2 + 1)^2 and n + 1 nodes on each ring
+            Symmetry::Quarter => (self.core / 2 + 1).pow(2) + self.radial * (self.core + 1),
+        }
+    }
+    /// Check the divisions for the modelled part: a quarter needs an even
+    /// `core` so that the planes x = 0 and y = 0 are node lines.
+    pub fn validate_for(&self, sym: Symmetry) -> Result<()> {
+        self.validate()?;
+        if sym == Symmetry::Quarter && self.core % 2 != 0 {
+            return Err(BarError::range(
+                "section.core",
+                self.core,
+                "an even number for a quarter model (symmetry = \"quarter\")",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The quarter `x >= 0, y >= 0` of the O-grid section (`core` even): the
+/// quads of [`section`] whose centroid lies in that quadrant, with the nodes
+/// they use, renumbered in their original order.
+pub fn quarter_section(diameter: f64, div: SectionDivisions) -> (Vec<[f64; 2]>, Vec<[u32; 4]>) {
+    let (nodes, quads) = section(diameter, div);
+    let keep: Vec<&[u32; 4]> = quads
+        .iter()
+        .filter(|q| {
+            let (x, y) = q.iter().fold((0.0, 0.0), |(x, y), &n| {
+                (x + nodes[n as usize][0], y + nodes[n as usize][1])
+            });
+            x > 0.0 && y > 0.0
+        })
+        .collect();
+    let mut map = vec![u32::MAX; nodes.len()];
+    for q in &keep {
+        for &n in q.iter() {
+            map[n as usize] = 0;
+        }
+    }
+    let mut kept = Vec::new();
+    for (i, m) in map.iter_mut().enumerate() {
+        if *m == 0 {
+            *m = kept.len() as u32;
+            let p = nodes[i];
+            // snap the symmetry lines exactly onto the planes
+            let snap = |v: f64| if v.abs() < 1e-12 * diameter { 0.0 } else { v };
+            kept.push([snap(p[0]), snap(p[1])]);
+        }
+    }
+    let quads = keep
+        .iter()
+        .map(|q| std::array::from_fn(|a| map[q[a] as usize]))
+        .collect();
+    (kept, quads)
+}
+
 /// Structured O-grid cylinder: `diameter`, `length`, section divisions
 /// and `along` element layers. Layer `k` of nodes lies at
 /// `z = -k L / along`; node `k S + s` is section node `s` of layer `k`
 /// (`S` nodes per section), so nodes `0..S` are the impact face.
 pub fn cylinder(diameter: f64, length: f64, div: SectionDivisions, along: usize) -> Mesh {
-    let (sn, sq) = section(diameter, div);
+    cylinder_part(diameter, length, div, along, Symmetry::None)
+}
+
+/// [`cylinder`], or its quarter `x >= 0, y >= 0` ([`Symmetry::Quarter`]).
+pub fn cylinder_part(
+    diameter: f64,
+    length: f64,
+    div: SectionDivisions,
+    along: usize,
+    sym: Symmetry,
+) -> Mesh {
+    let (sn, sq) = match sym {
+        Symmetry::None => section(diameter, div),
+        Symmetry::Quarter => quarter_section(diameter, div),
+    };
     let s = sn.len();
     let mut nodes = Vec::with_capacity(s * (along + 1));
     for k in 0..=along {
@@ -230,5 +335,30 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn quarter_section_is_a_quarter_of_the_circle() {
+        let d = 0.08;
+        let div = SectionDivisions::default();
+        let (n, q) = quarter_section(d, div);
+        assert_eq!(n.len(), div.nodes_for(Symmetry::Quarter));
+        assert_eq!(q.len(), div.elements_for(Symmetry::Quarter));
+        let mut a = 0.0;
+        for quad in &q {
+            let mut s = 0.0;
+            for k in 0..4 {
+                let (p0, p1) = (n[quad[k] as usize], n[quad[(k + 1) % 4] as usize]);
+                s += p0[0] * p1[1] - p1[0] * p0[1];
+            }
+            assert!(s > 0.0, "counter-clockwise");
+            a += 0.5 * s;
+        }
+        let exact = std::f64::consts::PI * d * d / 16.0;
+        assert!((a - exact).abs() < 1e-12 * exact, "{a} vs {exact}");
+        assert!(n.iter().all(|p| p[0] >= 0.0 && p[1] >= 0.0));
+        // the symmetry lines carry core/2 + 1 + radial nodes each
+        let on_x0 = n.iter().filter(|p| p[0] == 0.0).count();
+        assert_eq!(on_x0, div.core / 2 + 1 + div.radial);
     }
 }
