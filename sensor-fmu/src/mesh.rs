@@ -171,7 +171,7 @@ impl SectionDivisions {
     /// `core` so that the planes x = 0 and y = 0 are node lines.
     pub fn validate_for(&self, sym: Symmetry) -> Result<()> {
         self.validate()?;
-        if sym == Symmetry::Quarter && self.core % 2 != 0 {
+        if sym == Symmetry::Quarter && !self.core.is_multiple_of(2) {
             return Err(BarError::range(
                 "section.core",
                 self.core,
