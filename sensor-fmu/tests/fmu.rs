@@ -72,6 +72,7 @@ fn variables_follow_the_interface_contract() {
     assert!(tok.starts_with('{') && tok.ends_with('}'));
     let other = SensorModel::info(&SensorConfig {
         section_divisions: sensor_fmu::SectionDivisions { core: 2, radial: 3 },
+        ..SensorConfig::default()
     });
     assert_ne!(other.token, info.token);
     assert_eq!(
