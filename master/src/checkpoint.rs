@@ -20,11 +20,16 @@
 //! and `summary.json` (but `wall_time_s`) are bit for bit those of an
 //! uninterrupted run (tests/checkpoint.rs).
 //!
+//! `meta.json` also keeps the wall time spent so far (so the resumed
+//! run's `summary.json` gives `wall_time_total_s`) and the directory of
+//! reused FMUs, if the run had one. Resuming is `run::resume`.
+//!
 //! A completed run removes its checkpoint; a new `hail run` into the same
 //! directory removes any old one first.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
@@ -35,7 +40,6 @@ use crate::error::{Error, Result};
 use crate::fmu::FmiVersion;
 use crate::interrupt;
 use crate::pressure::PressureMapObserver;
-use crate::run::{RunOptions, RunReport};
 use crate::scenario::Scenario;
 
 /// The checkpoint directory in a run directory.
@@ -108,6 +112,12 @@ pub struct Meta {
     pub pressure_map: Option<CsvMark>,
     pub summary: SummaryState,
     pub execution: ExecutionSnapshot,
+    /// The directory of reused FMUs (`RunOptions::fmus_from`), if any.
+    #[serde(default)]
+    pub fmus_from: Option<PathBuf>,
+    /// Wall time the run took to get here, s (all its parts so far).
+    #[serde(default)]
+    pub wall_time_s: f64,
 }
 
 /// A loaded checkpoint.
@@ -144,6 +154,10 @@ pub struct Plan {
     scenario_abs: Option<PathBuf>,
     fmi_version: FmiVersion,
     end_time_s: f64,
+    fmus_from: Option<PathBuf>,
+    /// Wall time of the earlier parts of a resumed run, s.
+    wall_before_s: f64,
+    started: Instant,
 }
 
 impl Plan {
@@ -153,6 +167,7 @@ impl Plan {
         ctl: &RunControl,
         scenario: &Scenario,
         fmi_version: FmiVersion,
+        fmus_from: Option<&Path>,
     ) -> Result<Self> {
         let every_ticks = match ctl.checkpoint_every_s {
             Some(s) if !(s.is_finite() && s > 0.0) => {
@@ -176,7 +191,15 @@ impl Plan {
                 .and_then(|p| std::fs::canonicalize(p).ok()),
             fmi_version,
             end_time_s: scenario.file.run.end_time_s,
+            fmus_from: fmus_from.map(Path::to_path_buf),
+            wall_before_s: ctl.resume.as_ref().map_or(0.0, |c| c.meta.wall_time_s),
+            started: Instant::now(),
         })
+    }
+
+    /// Wall time of the earlier parts of a resumed run (0 for a new run), s.
+    pub fn wall_before_s(&self) -> f64 {
+        self.wall_before_s
     }
 
     /// Is a checkpoint due now that `done` of `n_steps` base steps are
@@ -228,6 +251,8 @@ impl Plan {
                 started,
             },
             execution,
+            fmus_from: self.fmus_from.clone(),
+            wall_time_s: self.wall_before_s + self.started.elapsed().as_secs_f64(),
         };
         write_dir(&self.out, &meta, &self.scenario_toml, &states)
     }
@@ -244,7 +269,7 @@ fn bad_every(m: String) -> Error {
 fn ck_err(path: &Path, m: impl std::fmt::Display) -> Error {
     Error::Io {
         path: path.to_path_buf(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, m.to_string()),
+        error: std::io::Error::new(std::io::ErrorKind::InvalidData, m.to_string()),
     }
 }
 
@@ -396,24 +421,6 @@ impl Checkpoint {
         );
         Ok(())
     }
-}
-
-/// `hail resume DIR`: continue the run of `DIR` from its checkpoint to
-/// the end time (checkpointing as the run did; Ctrl-C stops it again).
-pub fn resume(out: &Path, progress: bool, watch_interrupt: bool) -> Result<RunReport> {
-    let ck = load(out)?;
-    let sc = ck.scenario()?;
-    let opts = RunOptions {
-        out: out.to_path_buf(),
-        progress,
-        fmi_version: ck.fmi_version()?,
-    };
-    let ctl = RunControl {
-        checkpoint_every_s: ck.meta.checkpoint_every_s,
-        watch_interrupt,
-        resume: Some(ck),
-    };
-    crate::run::run_with(&sc, &opts, &ctl)
 }
 
 /// [`Stats`] as JSON with each real as `{"f64": bits}` (exact).

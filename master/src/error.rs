@@ -72,12 +72,13 @@ pub enum Error {
     /// Packaging FMUs failed (unit library not found, ...).
     #[error("fmu build: {0}")]
     Package(String),
-    /// An I/O error with the path it concerns.
-    #[error("{}: {source}", path.display())]
+    /// An I/O error with the path it concerns. The message includes the
+    /// I/O error's (`summary.json` records it), so it is not also given as
+    /// the error's source (a CLI printing the chain would say it twice).
+    #[error("{}: {error}", path.display())]
     Io {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 
@@ -114,7 +115,7 @@ impl Error {
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            error: source,
         }
     }
 

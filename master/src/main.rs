@@ -222,6 +222,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 out: out.clone(),
                 progress: !quiet,
                 fmi_version: fmi.into(),
+                fmus_from: None,
             };
             let ctl = hail::checkpoint::RunControl {
                 checkpoint_every_s: checkpoint_every,
@@ -233,7 +234,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
             finish_run(&report, &out, quiet)
         }
         Cmd::Resume { dir, quiet } => {
-            let report = hail::checkpoint::resume(&dir, !quiet, install_interrupt())
+            let report = hail::run::resume(&dir, !quiet, install_interrupt())
                 .with_context(|| format!("hail resume {}", dir.display()))?;
             finish_run(&report, &dir, quiet)
         }

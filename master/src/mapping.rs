@@ -115,17 +115,10 @@ pub enum Source {
     IceFile(&'static str),
 }
 
-/// Ice model file key ← `[ice]` override field.
-pub const ICE_FILE_KEYS: &[(&str, &str)] = &[
-    ("E", "E_Pa"),
-    ("nu", "nu"),
-    ("rho", "rho_kgpm3"),
-    ("sigma0", "sigma0_Pa"),
-    ("p_max", "p_max_Pa"),
-    ("rate_factor_scale", "rate_factor_scale"),
-    ("failure", "failure"),
-    ("plasticity", "plasticity"),
-];
+/// Ice model file key ← `[ice]` override field. The scenario applies it
+/// when it resolves the effective ice model, so the table lives there
+/// (dependencies run one way: mapping → scenario).
+pub use crate::scenario::ICE_FILE_KEYS;
 
 /// Bar model file key (dotted) → `[target]` field. The flat scenario names
 /// are accepted in the file too.
@@ -365,6 +358,25 @@ pub fn projectile_config(
         }
     }
     cfg
+}
+
+/// Elements of the bar from its mesh fields (when the FMU does not report
+/// it; the memory estimate): `elements_along × (core² + 4 core radial)`,
+/// the sensor FMU's section mesh (defaults 232, 4, 4).
+pub fn estimate_elements(s: &Scenario) -> Option<u64> {
+    let t = target_values(s).ok()?;
+    let along = t
+        .get("elements_along")
+        .and_then(|v| v.as_integer())
+        .unwrap_or(232);
+    let (core, radial) = match t.get("section_divisions") {
+        Some(Value::Table(sd)) => (
+            sd.get("core").and_then(|v| v.as_integer()).unwrap_or(4),
+            sd.get("radial").and_then(|v| v.as_integer()).unwrap_or(4),
+        ),
+        _ => (4, 4),
+    };
+    Some((along * (core * core + 4 * core * radial)) as u64)
 }
 
 #[cfg(test)]

@@ -96,7 +96,7 @@ pub fn estimate(s: &Scenario) -> Estimate {
         _ => 3.0,
     };
     let elements = if s.file.target.kind == "pressure-bar" {
-        crate::run::estimate_elements(s).unwrap_or(0)
+        crate::mapping::estimate_elements(s).unwrap_or(0)
     } else {
         0
     };

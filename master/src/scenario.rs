@@ -184,7 +184,7 @@ pub const SCHEMA: &[Field] = &[
     int("coupling.projectile_multiple", 1, 1_000_000, "1", "The projectile steps every this many base steps."),
     int("coupling.target_multiple", 1, 1_000_000, "1", "The target steps every this many base steps."),
     table("run", "Run control."),
-    real("run.end_time_s", "s", 0.0, 1.0, "8e-4", "Simulated time (a whole number of base steps)."),
+    real("run.end_time_s", "s", 0.0, 1.0, "8e-4", "Simulated time; rounded up to a whole number of base steps (with a note)."),
     int("run.threads", 1, 1024, "all cores", "Worker threads of the units (sets RAYON_NUM_THREADS for the FMUs)."),
     table("output", "Outputs."),
     real("output.csv_interval_s", "s", 0.0, 1.0, "coupling.step_s", "Interval of the rows of forces.csv and energy.csv (a whole number of base steps)."),
@@ -363,7 +363,23 @@ pub struct Scenario {
     pub target_fmu: Option<PathBuf>,
     /// Experimental force envelope CSV (`output.envelope_csv`, resolved path).
     pub envelope_csv: Option<PathBuf>,
+    /// What loading adjusted, one line each, for the user and the record
+    /// (`run.end_time_s` rounded up to a whole number of base steps).
+    pub notes: Vec<String>,
 }
+
+/// Ice model file key ← `[ice]` override field (re-exported as
+/// `mapping::ICE_FILE_KEYS`, the scenario-to-FMU table).
+pub const ICE_FILE_KEYS: &[(&str, &str)] = &[
+    ("E", "E_Pa"),
+    ("nu", "nu"),
+    ("rho", "rho_kgpm3"),
+    ("sigma0", "sigma0_Pa"),
+    ("p_max", "p_max_Pa"),
+    ("rate_factor_scale", "rate_factor_scale"),
+    ("failure", "failure"),
+    ("plasticity", "plasticity"),
+];
 
 /// One `--set path=value` override.
 #[derive(Debug, Clone, PartialEq)]
@@ -686,13 +702,15 @@ impl Scenario {
             bar_model_path: None,
             target_fmu: None,
             envelope_csv: None,
+            notes: Vec::new(),
         };
         s.cross_check(&origin)?;
         s.resolve_models(base.as_deref(), &origin)?;
         Ok(s)
     }
 
-    fn cross_check(&self, o: &Origin) -> Result<()> {
+    fn cross_check(&mut self, o: &Origin) -> Result<()> {
+        self.round_end_time(o)?;
         let f = &self.file;
         let err = |field: &str, message: String| Error::Scenario {
             origin: o.of(field),
@@ -723,9 +741,6 @@ impl Scenario {
         }
         let clock =
             crate::cosim::Clock::new(f.coupling.step_s).map_err(|m| err("coupling.step_s", m))?;
-        clock
-            .ticks_for(f.run.end_time_s)
-            .map_err(|m| err("run.end_time_s", m))?;
         if let Some(dt) = f.output.csv_interval_s {
             clock
                 .ticks_for(dt)
@@ -770,6 +785,33 @@ impl Scenario {
         Ok(())
     }
 
+    /// An end time between two base steps runs to the later one: round
+    /// `run.end_time_s` up to a whole number of base steps and say so in
+    /// [`Scenario::notes`] (a whole number, to 1e-9, is left as given).
+    fn round_end_time(&mut self, o: &Origin) -> Result<()> {
+        let err = |field: &str, message: String| Error::Scenario {
+            origin: o.of(field),
+            field: field.into(),
+            message,
+        };
+        let r = &mut self.file.run;
+        let clock = crate::cosim::Clock::new(self.file.coupling.step_s)
+            .map_err(|m| err("coupling.step_s", m))?;
+        if clock.ticks_for(r.end_time_s).is_ok() {
+            return Ok(());
+        }
+        let n = clock
+            .ticks_covering(r.end_time_s)
+            .map_err(|m| err("run.end_time_s", m))?;
+        let used = clock.time(n);
+        self.notes.push(format!(
+            "run.end_time_s = {} s is not a whole number of base steps of {} s: rounded up to {used} s ({n} steps)",
+            r.end_time_s, clock.base_step_s
+        ));
+        r.end_time_s = used;
+        Ok(())
+    }
+
     fn resolve_models(&mut self, base: Option<&Path>, o: &Origin) -> Result<()> {
         // Ice model: file, then overrides.
         let ice_rel = self
@@ -800,7 +842,7 @@ impl Scenario {
             message: e.message().to_string(),
         })?;
         let i = &self.file.ice;
-        for (key, v) in crate::mapping::ICE_FILE_KEYS {
+        for (key, v) in ICE_FILE_KEYS {
             let val = match *v {
                 "E_Pa" => i.E_Pa.map(Value::Float),
                 "nu" => i.nu.map(Value::Float),
@@ -886,8 +928,7 @@ impl Scenario {
     /// scenario's value, else (for `ice.*`) the effective ice model's.
     pub fn value_of(&self, path: &str) -> Option<Value> {
         if let Some(k) = path.strip_prefix("ice.") {
-            if let Some((file_key, _)) = crate::mapping::ICE_FILE_KEYS.iter().find(|(_, f)| *f == k)
-            {
+            if let Some((file_key, _)) = ICE_FILE_KEYS.iter().find(|(_, f)| *f == k) {
                 return self.ice_model.get(*file_key).cloned();
             }
         }
@@ -1071,12 +1112,33 @@ end_time_s = 1e-5
     }
 
     #[test]
+    fn end_time_between_steps_is_rounded_up_with_a_note() {
+        // 1e-7 s steps: 1.00000005e-5 s lies between step 100 and 101.
+        let s = load(GOOD, &["run.end_time_s=1.00000005e-5"]).unwrap();
+        assert_eq!(s.file.run.end_time_s, 101.0 * 1e-7);
+        assert_eq!(s.notes.len(), 1, "{:?}", s.notes);
+        assert!(
+            s.notes[0].contains("rounded up to 1.01e-5 s (101 steps)"),
+            "{}",
+            s.notes[0]
+        );
+        // The resolved scenario (a checkpoint's) reads back unchanged, without a note.
+        let back = Scenario::from_text(&s.resolved_toml(), None, &[]).unwrap();
+        assert_eq!(back.file.run.end_time_s, s.file.run.end_time_s);
+        assert!(back.notes.is_empty());
+        // A whole number of steps (to rounding) is left as given.
+        let s = load(GOOD, &["run.end_time_s=2.1e-5"]).unwrap();
+        assert_eq!(s.file.run.end_time_s, 2.1e-5);
+        assert!(s.notes.is_empty());
+    }
+
+    #[test]
     fn cross_field_checks() {
         let e = load(GOOD, &["projectile.spacing_m=0.02"])
             .unwrap_err()
             .to_string();
         assert!(e.contains("at most projectile.diameter_m / 4"), "{e}");
-        let e = load(GOOD, &["run.end_time_s=1.00000005e-5"])
+        let e = load(GOOD, &["output.csv_interval_s=1.5e-7"])
             .unwrap_err()
             .to_string();
         assert!(e.contains("whole number of base steps"), "{e}");

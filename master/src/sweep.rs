@@ -204,6 +204,7 @@ pub fn run_points(
                     out: p.dir.clone(),
                     progress: false,
                     fmi_version: opts.fmi_version,
+                    fmus_from: None,
                 },
             )
         }));

@@ -195,6 +195,19 @@ impl Clock {
         }
         Ok(n as u64)
     }
+    /// Number of base steps that cover `duration_s`: [`Clock::ticks_for`]
+    /// when it is a whole number of base steps, else the next whole number
+    /// up (an end time between two steps runs to the later one).
+    pub fn ticks_covering(&self, duration_s: f64) -> std::result::Result<u64, String> {
+        self.ticks_for(duration_s).or_else(|e| {
+            let n = (duration_s / self.base_step_s).ceil();
+            if n.is_finite() && n >= 0.0 && n < u64::MAX as f64 {
+                Ok(n as u64)
+            } else {
+                Err(e)
+            }
+        })
+    }
 }
 
 /// Reference to a variable of a slave in an execution.

@@ -1,0 +1,139 @@
+//! Stage 4 of a run: step the execution to the end time with its
+//! observers, writing checkpoints when due, until the end, a failure or a
+//! stop request (Ctrl-C); then terminate the units and close the files.
+
+use std::io::IsTerminal;
+
+use super::plan::Case;
+use super::setup::Running;
+use crate::checkpoint::Reason;
+use crate::cosim::Execution;
+use crate::error::{Error, Result};
+
+/// How the stepping ended.
+pub(super) struct Stepped {
+    /// The error that stopped a failed run.
+    pub failure: Option<Error>,
+    /// Stopped at a communication step by a stop request (checkpoint written).
+    pub interrupted: bool,
+    /// `pressure_map.csv`, when it has rows.
+    pub pressure_map: Option<String>,
+    /// Problems with optional outputs (the run is not failed by them).
+    pub output_errors: Vec<String>,
+}
+
+/// Step from where the execution stands (0, or a checkpoint's tick) to
+/// `case.n_steps`.
+pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Result<Stepped> {
+    let Running {
+        exec, observers, ..
+    } = run;
+    let n_steps = case.n_steps;
+    let start_tick = exec.ticks();
+    // Observe; then write a checkpoint if one is due (a failed checkpoint
+    // is reported, not fatal).
+    let mut observe = |exec: &mut Execution, ck: Option<Reason>| -> Result<()> {
+        observers.observe(exec)?;
+        if let Some(reason) = ck {
+            if let Err(e) = case
+                .checkpoints
+                .save(reason, exec, observers.for_checkpoint())
+            {
+                eprintln!(
+                    "warning: checkpoint at t = {:.6e} s failed: {e}",
+                    exec.time()
+                );
+            }
+        }
+        Ok(())
+    };
+    if !case.resuming {
+        observe(exec, None)?;
+    }
+    let bar = progress_bar(progress, n_steps);
+    let mut failure: Option<Error> = None;
+    let tick_every = (n_steps / 500).max(1);
+    let mut interrupted = false;
+    for k in start_tick..n_steps {
+        let stepped = exec.step().and_then(|_| {
+            let ck = case.checkpoints.due(exec.ticks(), n_steps);
+            observe(exec, ck).map(|_| ck == Some(Reason::Interrupt))
+        });
+        match stepped {
+            Ok(stop) => interrupted = stop,
+            Err(e) => {
+                failure = Some(while_stepping(e));
+                break;
+            }
+        }
+        if interrupted {
+            break;
+        }
+        if let Some(b) = &bar {
+            if k % tick_every == 0 {
+                b.set_position(k + 1);
+                b.set_message(format!("{:.3e} s", exec.time()));
+            }
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let term = exec.terminate();
+    if failure.is_none() {
+        failure = term.err();
+    }
+    observers.forces.finish()?;
+    observers.energy.finish()?;
+    let mut output_errors = Vec::new();
+    let pressure_map = match &mut observers.pressure {
+        Some(p) => {
+            p.finish()?;
+            if let Some(e) = &p.error {
+                output_errors.push(format!("pressure_map.csv: {e}"));
+            }
+            (p.rows > 0).then(|| "pressure_map.csv".to_string())
+        }
+        None => None,
+    };
+    Ok(Stepped {
+        failure,
+        interrupted,
+        pressure_map,
+        output_errors,
+    })
+}
+
+/// An FMI error while stepping is a run failure, not an input error.
+fn while_stepping(e: Error) -> Error {
+    match e {
+        Error::FmiCall {
+            before_stepping: true,
+            instance,
+            call,
+            status,
+            log,
+        } => Error::FmiCall {
+            instance,
+            call,
+            status,
+            log,
+            before_stepping: false,
+        },
+        e => e,
+    }
+}
+
+fn progress_bar(progress: bool, n_steps: u64) -> Option<indicatif::ProgressBar> {
+    (progress && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(n_steps);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} steps, t = {msg} (eta {eta})",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        b
+    })
+}
