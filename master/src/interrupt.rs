@@ -1,49 +1,51 @@
 //! Ctrl-C (SIGINT) and SIGTERM: stop a run cleanly at the next
 //! communication step.
 //!
-//! [`install`] sets a handler that only stores `true` in an
-//! [`AtomicBool`] ([`requested`] reads it); `run::run_with` polls it after
-//! every base step, writes a checkpoint, closes the CSV files and writes
+//! [`install`] registers handlers (signal-hook) that only store `true` in
+//! an [`AtomicBool`] ([`requested`] reads it); the run's step stage
+//! (`run::run_with`) polls it after every base step, writes a checkpoint, closes the CSV files and writes
 //! `summary.json` with `status = "interrupted"`. The CLI then exits with
 //! [`EXIT_CODE`] (130 = 128 + SIGINT, the shell convention). A second
 //! signal while the first is being handled ends the process at once
-//! (`_exit(130)`), for a run stuck in a long step.
+//! (exit code 130), for a run stuck in a long step.
 //!
 //! Test hook: the environment variable `HAIL_TEST_STOP_AT_TICK=N` acts as
 //! a signal arriving during base step `N` (see [`stop_at_tick`]).
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, LazyLock, OnceLock};
+
+use signal_hook::consts::{SIGINT, SIGTERM};
 
 /// Exit code of an interrupted run (128 + SIGINT).
 pub const EXIT_CODE: u8 = 130;
 
-static REQUESTED: AtomicBool = AtomicBool::new(false);
+/// Set by the first SIGINT/SIGTERM (shared with signal-hook's handlers).
+static REQUESTED: LazyLock<Arc<AtomicBool>> = LazyLock::new(|| Arc::new(AtomicBool::new(false)));
+/// The outcome of the one installation (kept: `install` is idempotent).
+static INSTALLED: OnceLock<Result<(), String>> = OnceLock::new();
 
-extern "C" fn on_signal(_sig: libc::c_int) {
-    // Only async-signal-safe operations here.
-    if REQUESTED.swap(true, Ordering::SeqCst) {
-        // SAFETY: _exit is async-signal-safe.
-        unsafe { libc::_exit(EXIT_CODE as libc::c_int) };
-    }
-}
-
-/// Install the SIGINT and SIGTERM handlers (idempotent).
+/// Install the SIGINT and SIGTERM handlers (idempotent), through
+/// signal-hook: the first signal sets the flag [`requested`] reads; a
+/// signal arriving when the flag is already set ends the process with
+/// [`EXIT_CODE`] at once (signal-hook's conditional shutdown, which
+/// registers before the flag so it sees the first signal's flag unset).
 pub fn install() -> std::io::Result<()> {
-    for sig in [libc::SIGINT, libc::SIGTERM] {
-        // SAFETY: a zeroed sigaction with a plain handler is valid; the
-        // handler only touches an atomic and calls _exit.
-        let r = unsafe {
-            let mut sa: libc::sigaction = std::mem::zeroed();
-            sa.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
-            sa.sa_flags = libc::SA_RESTART;
-            libc::sigemptyset(&mut sa.sa_mask);
-            libc::sigaction(sig, &sa, std::ptr::null_mut())
-        };
-        if r != 0 {
-            return Err(std::io::Error::last_os_error());
-        }
-    }
-    Ok(())
+    INSTALLED
+        .get_or_init(|| {
+            for sig in [SIGINT, SIGTERM] {
+                signal_hook::flag::register_conditional_shutdown(
+                    sig,
+                    EXIT_CODE as i32,
+                    Arc::clone(&REQUESTED),
+                )
+                .and_then(|_| signal_hook::flag::register(sig, Arc::clone(&REQUESTED)))
+                .map_err(|e| e.to_string())?;
+            }
+            Ok(())
+        })
+        .clone()
+        .map_err(std::io::Error::other)
 }
 
 /// Has a stop been requested?

@@ -65,9 +65,16 @@ enum Cmd {
         /// from it. Ctrl-C always writes one and exits with 130.
         #[arg(long, value_name = "SECONDS")]
         checkpoint_every: Option<f64>,
+        /// Load the FMUs already built in DIR (projectile.fmu, sensor.fmu or
+        /// target.fmu, system.ssd; e.g. by `hail fmu build --scenario` or an
+        /// earlier run's DIR/fmus) instead of building them; refused when
+        /// they were built for another structural configuration.
+        #[arg(long, value_name = "DIR")]
+        fmus_from: Option<PathBuf>,
     },
     /// Continue an interrupted run from DIR/checkpoint/ (written by Ctrl-C or
-    /// --checkpoint-every) to its end time, with the FMUs in DIR/fmus/;
+    /// --checkpoint-every) to its end time, with the FMUs in DIR/fmus/ (or
+    /// those of the run's --fmus-from);
     /// the outputs are bit for bit those of an uninterrupted run.
     Resume {
         /// Run directory (the --out of the interrupted `hail run`).
@@ -216,13 +223,14 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
             quiet,
             fmi,
             checkpoint_every,
+            fmus_from,
         } => {
             let sc = Scenario::load(&scenario, &overrides(&set)?)?;
             let opts = hail::run::RunOptions {
                 out: out.clone(),
                 progress: !quiet,
                 fmi_version: fmi.into(),
-                fmus_from: None,
+                fmus_from,
             };
             let ctl = hail::checkpoint::RunControl {
                 checkpoint_every_s: checkpoint_every,

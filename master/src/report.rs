@@ -160,7 +160,13 @@ pub fn write_report(dir: &Path, with_html: bool) -> Result<ReportFiles> {
         .and_then(Value::as_str)
         .unwrap_or("(unknown scenario)");
     blocks.push(Block::Heading("Summary".into()));
-    let ratio = match (num(&s, "peak_contact_force_N"), num(&s, "mass_flow_peak_N")) {
+    // "Peak force" is the 50 us band-limited peak everywhere (hail run,
+    // the sweep, the docs): what a pressure bar transmits. The raw contact
+    // peak (few-microsecond SPH spikes) comes after it, named as such.
+    let ratio = match (
+        num(&s, "peak_contact_force_50us_N"),
+        num(&s, "mass_flow_peak_N"),
+    ) {
         (Some(a), Some(b)) if b > 0.0 => format!("{:.3}", a / b),
         _ => "—".into(),
     };
@@ -170,58 +176,87 @@ pub fn write_report(dir: &Path, with_html: bool) -> Result<ReportFiles> {
             .map(|n| n.to_string())
             .unwrap_or("—".into())
     };
-    blocks.push(Block::Table(vec![
-        ("status".into(), status.clone()),
-        ("scenario".into(), scenario.to_string()),
-        (
-            "target".into(),
-            s.get("target")
-                .and_then(Value::as_str)
-                .unwrap_or("—")
-                .to_string(),
-        ),
-        (
-            "simulated time reached".into(),
-            fmt(&s, "time_reached_s", 1e6, 1, "us"),
-        ),
-        (
-            "peak contact force".into(),
-            fmt(&s, "peak_contact_force_N", 1e-3, 3, "kN"),
-        ),
-        (
-            "time of peak (contact)".into(),
-            fmt(&s, "time_of_peak_s", 1e6, 1, "us"),
-        ),
-        (
-            "peak gauge force".into(),
-            fmt(&s, "peak_gauge_force_N", 1e-3, 3, "kN"),
-        ),
-        (
-            "time of peak (gauge)".into(),
-            fmt(&s, "time_of_peak_gauge_s", 1e6, 1, "us"),
-        ),
-        (
-            "mass-flow peak rho v² pi R² (data.md)".into(),
-            fmt(&s, "mass_flow_peak_N", 1e-3, 3, "kN"),
-        ),
-        ("peak / mass-flow peak".into(), ratio),
-        (
-            "impulse of the contact force".into(),
-            fmt(&s, "impulse_contact_Ns", 1.0, 4, "N s"),
-        ),
-        (
-            "impulse / (m v)".into(),
-            fmt(&s, "impulse_ratio", 1.0, 4, ""),
-        ),
-        (
-            "energy balance error".into(),
-            fmt(&s, "energy_balance_error", 100.0, 3, "%"),
-        ),
-        ("particles".into(), count("particles")),
-        ("bar elements".into(), count("elements")),
-        ("steps".into(), count("steps")),
-        ("wall time".into(), fmt(&s, "wall_time_s", 1.0, 1, "s")),
-    ]));
+    let mut wall = vec![("wall time".to_string(), fmt(&s, "wall_time_s", 1.0, 1, "s"))];
+    if num(&s, "wall_time_total_s").is_some_and(|t| Some(t) != num(&s, "wall_time_s")) {
+        wall[0].0 = "wall time (this part, after hail resume)".into();
+        wall.push((
+            "wall time (total)".into(),
+            fmt(&s, "wall_time_total_s", 1.0, 1, "s"),
+        ));
+    }
+    blocks.push(Block::Para(format!(
+        "Peak force: the peak of the {} us moving average of the contact force (summary.json peak_contact_force_50us_N), the peak a pressure bar can transmit; the raw contact peak below carries few-microsecond particle spikes.",
+        crate::figures::PEAK_WINDOW_S * 1e6
+    )));
+    blocks.push(Block::Table(
+        [
+            vec![
+                ("status".into(), status.clone()),
+                ("scenario".into(), scenario.to_string()),
+                (
+                    "target".into(),
+                    s.get("target")
+                        .and_then(Value::as_str)
+                        .unwrap_or("—")
+                        .to_string(),
+                ),
+                (
+                    "simulated time reached".into(),
+                    fmt(&s, "time_reached_s", 1e6, 1, "us"),
+                ),
+                (
+                    "peak force (50 us)".into(),
+                    fmt(&s, "peak_contact_force_50us_N", 1e-3, 3, "kN"),
+                ),
+                (
+                    "time of peak force (50 us)".into(),
+                    fmt(&s, "time_of_peak_50us_s", 1e6, 1, "us"),
+                ),
+                (
+                    "peak gauge force (50 us)".into(),
+                    fmt(&s, "peak_gauge_force_50us_N", 1e-3, 3, "kN"),
+                ),
+                (
+                    "mass-flow peak rho v² pi R² (data.md)".into(),
+                    fmt(&s, "mass_flow_peak_N", 1e-3, 3, "kN"),
+                ),
+                ("peak force (50 us) / mass-flow peak".into(), ratio),
+                (
+                    "raw contact peak".into(),
+                    fmt(&s, "peak_contact_force_N", 1e-3, 3, "kN"),
+                ),
+                (
+                    "time of raw contact peak".into(),
+                    fmt(&s, "time_of_peak_s", 1e6, 1, "us"),
+                ),
+                (
+                    "raw gauge peak".into(),
+                    fmt(&s, "peak_gauge_force_N", 1e-3, 3, "kN"),
+                ),
+                (
+                    "time of raw gauge peak".into(),
+                    fmt(&s, "time_of_peak_gauge_s", 1e6, 1, "us"),
+                ),
+                (
+                    "impulse of the contact force".into(),
+                    fmt(&s, "impulse_contact_Ns", 1.0, 4, "N s"),
+                ),
+                (
+                    "impulse / (m v)".into(),
+                    fmt(&s, "impulse_ratio", 1.0, 4, ""),
+                ),
+                (
+                    "energy balance error".into(),
+                    fmt(&s, "energy_balance_error", 100.0, 3, "%"),
+                ),
+                ("particles".into(), count("particles")),
+                ("bar elements".into(), count("elements")),
+                ("steps".into(), count("steps")),
+            ],
+            wall,
+        ]
+        .concat(),
+    ));
     blocks.push(Block::Heading("Figures".into()));
     let mut any = false;
     for (file, alt) in [
@@ -313,8 +348,21 @@ mod tests {
         let md = std::fs::read_to_string(&r.markdown).unwrap();
         assert!(md.starts_with("# hail run report: s.toml"), "{md}");
         assert!(!md.contains("INCOMPLETE"));
-        assert!(md.contains("| peak contact force | 7.000 kN |"), "{md}");
-        assert!(md.contains("| peak / mass-flow peak | 0.808 |"), "{md}");
+        // The 50 us peak first (3.5 kN; 3500 / 8659 = 0.404), the raw spike after it.
+        let band = md.find("| peak force (50 us) | 3.500 kN |").expect(&md);
+        let raw = md.find("| raw contact peak | 7.000 kN |").expect(&md);
+        assert!(band < raw, "{md}");
+        assert!(!md[..band].contains("7.000 kN"), "{md}");
+        assert!(
+            md.contains("| peak force (50 us) / mass-flow peak | 0.404 |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| peak gauge force (50 us) | 3.150 kN |"),
+            "{md}"
+        );
+        assert!(md.contains("| wall time | 12.5 s |"), "{md}");
+        assert!(!md.contains("wall time (total)"), "{md}");
         assert!(md.contains("| energy balance error | 0.700 % |"), "{md}");
         assert!(md.contains("![Contact and gauge force"));
         assert!(!md.contains("energy.png"));
@@ -344,6 +392,15 @@ mod tests {
             ),
             "{md}"
         );
+        // After hail resume: the part and the total.
+        s["wall_time_total_s"] = 20.0.into();
+        std::fs::write(d.join("summary.json"), serde_json::to_string(&s).unwrap()).unwrap();
+        let md = std::fs::read_to_string(write_report(&d, false).unwrap().markdown).unwrap();
+        assert!(
+            md.contains("| wall time (this part, after hail resume) | 12.5 s |"),
+            "{md}"
+        );
+        assert!(md.contains("| wall time (total) | 20.0 s |"), "{md}");
         std::fs::remove_file(d.join("summary.json")).unwrap();
         let r = write_report(&d, false).unwrap();
         assert!(r.incomplete);

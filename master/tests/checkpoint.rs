@@ -84,12 +84,15 @@ fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-/// summary.json without its wall_time_s line.
+/// summary.json without its wall-time lines.
 fn summary_text(dir: &Path) -> String {
     String::from_utf8(read(&dir.join("summary.json")))
         .unwrap()
         .lines()
-        .filter(|l| !l.trim_start().starts_with("\"wall_time_s\""))
+        .filter(|l| {
+            let l = l.trim_start();
+            !(l.starts_with("\"wall_time_s\"") || l.starts_with("\"wall_time_total_s\""))
+        })
         .collect::<Vec<_>>()
         .join("\n")
 }
@@ -158,10 +161,24 @@ fn stop_at_a_tick_then_resume_is_bit_for_bit() {
     let sc = std::fs::read_to_string(b.join("checkpoint/scenario.toml")).unwrap();
     assert!(sc.contains("spacing_m = 0.006"), "resolved scenario: {sc}");
 
+    // A run in one go: the total is its wall time.
+    let sa = summary(&a);
+    assert_eq!(sa["wall_time_total_s"], sa["wall_time_s"]);
+    let before = meta["wall_time_s"].as_f64().unwrap();
+    assert!(before > 0.0, "the checkpoint keeps the wall time so far");
+
     let (code, err) = hail(&["resume", b.to_str().unwrap(), "--quiet"], &[]);
     assert_eq!(code, 0, "{err}");
     assert_same_outputs(&a, &b);
     assert!(!b.join("checkpoint").exists());
+    // After resume: wall_time_s is the resumed part, the total adds the
+    // wall time of the interrupted run up to its checkpoint.
+    let sb = summary(&b);
+    let (part, total) = (
+        sb["wall_time_s"].as_f64().unwrap(),
+        sb["wall_time_total_s"].as_f64().unwrap(),
+    );
+    assert_eq!(total, before + part, "{sb}");
 
     // Nothing left to resume.
     let (code, err) = hail(&["resume", b.to_str().unwrap(), "--quiet"], &[]);

@@ -129,3 +129,34 @@ fn scenario_doc_lists_every_field() {
         "models/scenarios/README.md is out of date: regenerate with `hail scenario-doc`"
     );
 }
+
+#[test]
+fn out_naming_an_existing_file_is_an_input_error_said_once() {
+    let d = tmp("outfile");
+    let file = d.join("not-a-dir");
+    std::fs::write(&file, "x").unwrap();
+    let (code, err) = run_with_set("rigid-wall.toml", &file, "projectile.velocity_mps=50");
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("is an existing file"), "{err}");
+    assert_eq!(err.matches("not-a-dir").count(), 1, "{err}");
+    assert!(!err.contains("os error"), "{err}");
+    assert_eq!(
+        std::fs::read(&file).unwrap(),
+        b"x",
+        "the file is left alone"
+    );
+}
+
+#[test]
+fn io_errors_say_their_cause_once() {
+    // An output directory that cannot be created (below a file).
+    let d = tmp("below-file");
+    std::fs::write(d.join("f"), "x").unwrap();
+    let (code, err) = run_with_set(
+        "rigid-wall.toml",
+        &d.join("f/out"),
+        "projectile.velocity_mps=50",
+    );
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
+}
