@@ -15,7 +15,7 @@ use crate::ffi::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2String, fmi2ValueReference,
 };
-use crate::glue::{self, opt_str, out, req_str, slice, slice_mut};
+use crate::glue::{self, opt_str, out, req_str, slice, slice_mut, Target};
 use crate::instance::{
     resources_from, FmiError, Instance, InstantiateArgs, Logger, Status, ALIVE, ANY, ERROR, INIT,
     INSTANTIATED, STEP, TERMINATED,
@@ -243,22 +243,55 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     }
 }
 
-/// Slot of FMI 2 vr `vr` in the store of type `ty`.
-fn slot<M: FmuModel>(
+/// The store element of FMI 2 vr `vr` (one element per vr) of type `ty`;
+/// `time` (vr 0) when `time_ok` (a Real get, or any set: setting it is
+/// refused by [`glue::write_values`]).
+fn target<M: FmuModel>(
     inst: &Instance<M>,
     vr: u32,
     ty: VarType,
-) -> Result<(usize, crate::VarId), FmiError> {
-    let (id, k) = inst.layout.fmi2_lookup(vr).ok_or(FmiError::UnknownVr(vr))?;
-    let v = &inst.info.variables.vars[id.0];
-    if v.ty != ty {
-        return Err(FmiError::WrongType {
-            vr,
-            name: v.name.clone(),
-            expected: inst.type_name(ty),
-        });
+    time_ok: bool,
+) -> Result<Target, FmiError> {
+    if vr == TIME_VR && time_ok {
+        return Ok(Target::Time);
     }
-    Ok((inst.io.offset[id.0] + k, id))
+    let (id, k) = inst.layout.fmi2_lookup(vr).ok_or(FmiError::UnknownVr(vr))?;
+    glue::check_type(inst, vr, id, ty)?;
+    let s = inst.io.offset[id.0] + k;
+    Ok(Target::Slots(s..s + 1, id))
+}
+
+/// `fmi2Get*`: resolved and copied vr by vr (FMI 2.0 section 2.1.7).
+fn get_values<M: FmuModel, T>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    vals: &mut [T],
+    ty: VarType,
+    time: impl Fn(f64) -> T,
+    read: impl Fn(&crate::model::Io, usize) -> T,
+) -> Result<Status, FmiError> {
+    if vrs.is_empty() {
+        return Ok(Status::Ok);
+    }
+    inst.before_get()?;
+    let inst = &*inst;
+    let targets = vrs
+        .iter()
+        .map(|&r| target(inst, r, ty, ty == VarType::Real));
+    glue::read_values(inst, targets, vals, time, read)
+}
+
+/// `fmi2Set*`: all or nothing (see [`glue::write_values`]).
+fn set_values<M: FmuModel, T: Copy>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    vals: &[T],
+    ty: VarType,
+    as_f64: impl Fn(T) -> Option<f64>,
+    write: impl Fn(&mut crate::model::Io, usize, T),
+) -> Result<Status, FmiError> {
+    let at = |inst: &Instance<M>, k: usize| target(inst, vrs[k], ty, true);
+    glue::write_values(inst, vrs, at, vals, as_f64, write)
 }
 
 pub unsafe fn get_real<M: FmuModel>(
@@ -272,18 +305,7 @@ pub unsafe fn get_real<M: FmuModel>(
         with::<M>(c, "fmi2GetReal", MASK_GET, |inst| {
             let vrs = slice(vr, nvr, "vr")?;
             let vals = slice_mut(value, nvr, "value")?;
-            if nvr == 0 {
-                return Ok(Status::Ok);
-            }
-            inst.before_get()?;
-            for (x, &r) in vals.iter_mut().zip(vrs) {
-                *x = if r == TIME_VR {
-                    inst.time
-                } else {
-                    inst.io.reals[slot(inst, r, VarType::Real)?.0]
-                };
-            }
-            Ok(Status::Ok)
+            get_values(inst, vrs, vals, VarType::Real, |t| t, |io, s| io.reals[s])
         })
     }
 }
@@ -299,14 +321,7 @@ pub unsafe fn get_integer<M: FmuModel>(
         with::<M>(c, "fmi2GetInteger", MASK_GET, |inst| {
             let vrs = slice(vr, nvr, "vr")?;
             let vals = slice_mut(value, nvr, "value")?;
-            if nvr == 0 {
-                return Ok(Status::Ok);
-            }
-            inst.before_get()?;
-            for (x, &r) in vals.iter_mut().zip(vrs) {
-                *x = inst.io.ints[slot(inst, r, VarType::Integer)?.0];
-            }
-            Ok(Status::Ok)
+            get_values(inst, vrs, vals, VarType::Integer, |_| 0, |io, s| io.ints[s])
         })
     }
 }
@@ -322,14 +337,14 @@ pub unsafe fn get_boolean<M: FmuModel>(
         with::<M>(c, "fmi2GetBoolean", MASK_GET, |inst| {
             let vrs = slice(vr, nvr, "vr")?;
             let vals = slice_mut(value, nvr, "value")?;
-            if nvr == 0 {
-                return Ok(Status::Ok);
-            }
-            inst.before_get()?;
-            for (x, &r) in vals.iter_mut().zip(vrs) {
-                *x = inst.io.bools[slot(inst, r, VarType::Boolean)?.0] as fmi2Boolean;
-            }
-            Ok(Status::Ok)
+            get_values(
+                inst,
+                vrs,
+                vals,
+                VarType::Boolean,
+                |_| 0,
+                |io, s| io.bools[s] as fmi2Boolean,
+            )
         })
     }
 }
@@ -354,38 +369,6 @@ pub unsafe fn get_string<M: FmuModel>(
     }
 }
 
-/// Validate a set of `vrs` of type `ty`, then write them with `write`.
-fn set_values<M: FmuModel, T: Copy>(
-    inst: &mut Instance<M>,
-    vrs: &[u32],
-    vals: &[T],
-    ty: VarType,
-    as_f64: impl Fn(T) -> Option<f64>,
-    mut write: impl FnMut(&mut Instance<M>, usize, T),
-) -> Result<Status, FmiError> {
-    let mut slots = Vec::with_capacity(vrs.len());
-    for (&r, &x) in vrs.iter().zip(vals) {
-        if r == TIME_VR {
-            return Err(FmiError::Invalid(
-                "value reference 0 (time) is the independent variable and cannot be set".into(),
-            ));
-        }
-        let (s, id) = slot(inst, r, ty)?;
-        inst.check_settable(id, r)?;
-        if let Some(f) = as_f64(x) {
-            inst.check_range(id, f)?;
-        }
-        slots.push(s);
-    }
-    for (s, &x) in slots.into_iter().zip(vals) {
-        write(inst, s, x);
-    }
-    if !vrs.is_empty() {
-        inst.mark_set();
-    }
-    Ok(Status::Ok)
-}
-
 pub unsafe fn set_real<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -397,8 +380,8 @@ pub unsafe fn set_real<M: FmuModel>(
         with::<M>(c, "fmi2SetReal", MASK_SET, |inst| {
             let vrs = slice(vr, nvr, "vr")?;
             let vals = slice(value, nvr, "value")?;
-            set_values(inst, vrs, vals, VarType::Real, Some, |i, s, x| {
-                i.io.reals[s] = x
+            set_values(inst, vrs, vals, VarType::Real, Some, |io, s, x| {
+                io.reals[s] = x
             })
         })
     }
@@ -421,7 +404,7 @@ pub unsafe fn set_integer<M: FmuModel>(
                 vals,
                 VarType::Integer,
                 |x| Some(x as f64),
-                |i, s, x| i.io.ints[s] = x,
+                |io, s, x| io.ints[s] = x,
             )
         })
     }
@@ -444,7 +427,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
                 vals,
                 VarType::Boolean,
                 |_| None,
-                |i, s, x| i.io.bools[s] = x != 0,
+                |io, s, x| io.bools[s] = x != 0,
             )
         })
     }

@@ -23,7 +23,7 @@ use crate::ffi::{
     fmi3IntervalQualifier, fmi3LogMessageCallback, fmi3Status, fmi3String, fmi3UInt16, fmi3UInt32,
     fmi3UInt64, fmi3UInt8, fmi3ValueReference,
 };
-use crate::glue::{self, opt_str, out, req_str, slice, slice_mut};
+use crate::glue::{self, opt_str, out, req_str, slice, slice_mut, Target};
 use crate::instance::{
     resources_from, FmiError, Instance, InstantiateArgs, Logger, Status, ALIVE, ERROR, INIT,
     INSTANTIATED, STEP, TERMINATED,
@@ -309,15 +309,11 @@ pub unsafe fn reset<M: FmuModel>(c: fmi3Instance) -> fmi3Status {
     }
 }
 
-/// Store range of FMI 3 vr `vr` of type `ty` (`None` = `time`).
-fn range<M: FmuModel>(
-    inst: &Instance<M>,
-    vr: u32,
-    ty: VarType,
-) -> Result<Option<(std::ops::Range<usize>, crate::VarId)>, FmiError> {
+/// The store elements of FMI 3 vr `vr` (a whole variable) of type `ty`.
+fn target<M: FmuModel>(inst: &Instance<M>, vr: u32, ty: VarType) -> Result<Target, FmiError> {
     if vr == TIME_VR {
         return if ty == VarType::Real {
-            Ok(None)
+            Ok(Target::Time)
         } else {
             Err(FmiError::WrongType {
                 vr,
@@ -327,19 +323,10 @@ fn range<M: FmuModel>(
         };
     }
     let id = inst.layout.fmi3_lookup(vr).ok_or(FmiError::UnknownVr(vr))?;
-    let v = &inst.info.variables.vars[id.0];
-    if v.ty != ty {
-        return Err(FmiError::WrongType {
-            vr,
-            name: v.name.clone(),
-            expected: inst.type_name(ty),
-        });
-    }
+    glue::check_type(inst, vr, id, ty)?;
     let o = inst.io.offset[id.0];
-    Ok(Some((o..o + inst.io.len[id.0], id)))
+    Ok(Target::Slots(o..o + inst.io.len[id.0], id))
 }
-
-type Ranges = Vec<Option<(std::ops::Range<usize>, crate::VarId)>>;
 
 /// Resolve all vrs and check `nValues` (FMI 3.0 section 2.2.6.2).
 fn resolve<M: FmuModel>(
@@ -347,13 +334,16 @@ fn resolve<M: FmuModel>(
     vrs: &[u32],
     n_values: usize,
     ty: VarType,
-) -> Result<Ranges, FmiError> {
+) -> Result<Vec<Target>, FmiError> {
     let mut out = Vec::with_capacity(vrs.len());
     let mut total = 0usize;
     for &r in vrs {
-        let x = range(inst, r, ty)?;
-        total += x.as_ref().map_or(1, |(r, _)| r.len());
-        out.push(x);
+        let t = target(inst, r, ty)?;
+        total += match &t {
+            Target::Time => 1,
+            Target::Slots(r, _) => r.len(),
+        };
+        out.push(t);
     }
     if total != n_values {
         return Err(FmiError::Invalid(format!(
@@ -363,6 +353,7 @@ fn resolve<M: FmuModel>(
     Ok(out)
 }
 
+/// `fmi3Get*`: every vr resolved and `nValues` checked first.
 fn get_values<M: FmuModel, T: Copy>(
     inst: &mut Instance<M>,
     vrs: &[u32],
@@ -374,26 +365,13 @@ fn get_values<M: FmuModel, T: Copy>(
     if vrs.is_empty() {
         return Ok(Status::Ok);
     }
-    let ranges = resolve(inst, vrs, vals.len(), ty)?;
+    let targets = resolve(inst, vrs, vals.len(), ty)?;
     inst.before_get()?;
-    let mut i = 0;
-    for r in ranges {
-        match r {
-            None => {
-                vals[i] = time(inst.time);
-                i += 1;
-            }
-            Some((r, _)) => {
-                for s in r {
-                    vals[i] = read(&inst.io, s);
-                    i += 1;
-                }
-            }
-        }
-    }
-    Ok(Status::Ok)
+    glue::read_values(inst, targets.into_iter().map(Ok), vals, time, read)
 }
 
+/// `fmi3Set*`: every vr resolved and `nValues` checked first, then as
+/// [`glue::write_values`].
 fn set_values<M: FmuModel, T: Copy>(
     inst: &mut Instance<M>,
     vrs: &[u32],
@@ -405,29 +383,9 @@ fn set_values<M: FmuModel, T: Copy>(
     if vrs.is_empty() {
         return Ok(Status::Ok);
     }
-    let ranges = resolve(inst, vrs, vals.len(), ty)?;
-    let mut i = 0;
-    let mut slots = Vec::with_capacity(vals.len());
-    for (r, &vr) in ranges.iter().zip(vrs) {
-        let Some((r, id)) = r else {
-            return Err(FmiError::Invalid(
-                "value reference 0 (time) is the independent variable and cannot be set".into(),
-            ));
-        };
-        inst.check_settable(*id, vr)?;
-        for s in r.clone() {
-            if let Some(f) = as_f64(vals[i]) {
-                inst.check_range(*id, f)?;
-            }
-            slots.push(s);
-            i += 1;
-        }
-    }
-    for (s, &x) in slots.into_iter().zip(vals) {
-        write(&mut inst.io, s, x);
-    }
-    inst.mark_set();
-    Ok(Status::Ok)
+    let targets = resolve(inst, vrs, vals.len(), ty)?;
+    let at = |_: &Instance<M>, k: usize| Ok(targets[k].clone());
+    glue::write_values(inst, vrs, at, vals, as_f64, write)
 }
 
 pub unsafe fn get_float64<M: FmuModel>(

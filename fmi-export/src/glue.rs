@@ -331,3 +331,101 @@ pub unsafe fn free_string(s: *mut c_char) {
         drop(unsafe { CString::from_raw(s) });
     }
 }
+
+// ------------------------------------------------------------------
+// Get / set: the part FMI 2 and FMI 3 share. Each version resolves its
+// value references (FMI 2: one element per vr; FMI 3: a whole variable
+// per vr, with the `nValues` check) into [`Target`]s, in its own error
+// order; reading, checking and writing the values is the same.
+
+/// Where the values of one value reference are.
+#[derive(Debug, Clone)]
+pub enum Target {
+    /// `time` (vr 0).
+    Time,
+    /// Elements `slots` of the store of the variable's type.
+    Slots(std::ops::Range<usize>, crate::VarId),
+}
+
+/// Variable `id`, reached by `vr`, must be of type `ty` (else `WrongType`).
+pub fn check_type<M: FmuModel>(
+    inst: &Instance<M>,
+    vr: u32,
+    id: crate::VarId,
+    ty: crate::model::VarType,
+) -> Result<(), FmiError> {
+    let v = &inst.info.variables.vars[id.0];
+    if v.ty != ty {
+        return Err(FmiError::WrongType {
+            vr,
+            name: v.name.clone(),
+            expected: inst.type_name(ty),
+        });
+    }
+    Ok(())
+}
+
+/// Copy the values of `targets` (one per value reference, in order; an
+/// error stops the copy) into `vals`; `time` gives the value of `time`.
+/// The caller has checked that `vals` has room for every element.
+pub fn read_values<M: FmuModel, T>(
+    inst: &Instance<M>,
+    targets: impl IntoIterator<Item = Result<Target, FmiError>>,
+    vals: &mut [T],
+    time: impl Fn(f64) -> T,
+    read: impl Fn(&crate::model::Io, usize) -> T,
+) -> Result<Status, FmiError> {
+    let mut i = 0;
+    for t in targets {
+        match t? {
+            Target::Time => {
+                vals[i] = time(inst.time);
+                i += 1;
+            }
+            Target::Slots(r, _) => {
+                for s in r {
+                    vals[i] = read(&inst.io, s);
+                    i += 1;
+                }
+            }
+        }
+    }
+    Ok(Status::Ok)
+}
+
+/// Set the values of the value references `vrs`: all or nothing. Every
+/// vr is resolved by `target(inst, k)` (k its index in `vrs`), must not be
+/// `time`, must be settable in the current state and each value within
+/// the variable's range (`as_f64`: the value as a number to range-check,
+/// `None` for none); only then are the values written with `write`.
+pub fn write_values<M: FmuModel, T: Copy>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    target: impl Fn(&Instance<M>, usize) -> Result<Target, FmiError>,
+    vals: &[T],
+    as_f64: impl Fn(T) -> Option<f64>,
+    write: impl Fn(&mut crate::model::Io, usize, T),
+) -> Result<Status, FmiError> {
+    let mut slots = Vec::with_capacity(vals.len());
+    for (k, &vr) in vrs.iter().enumerate() {
+        let Target::Slots(r, id) = target(inst, k)? else {
+            return Err(FmiError::Invalid(
+                "value reference 0 (time) is the independent variable and cannot be set".into(),
+            ));
+        };
+        inst.check_settable(id, vr)?;
+        for s in r {
+            if let Some(f) = as_f64(vals[slots.len()]) {
+                inst.check_range(id, f)?;
+            }
+            slots.push(s);
+        }
+    }
+    for (s, &x) in slots.into_iter().zip(vals) {
+        write(&mut inst.io, s, x);
+    }
+    if !vrs.is_empty() {
+        inst.mark_set();
+    }
+    Ok(Status::Ok)
+}

@@ -25,8 +25,9 @@ pub struct Csv {
 }
 
 impl Csv {
-    /// Read a CSV file of numbers with one header line. Empty lines are
-    /// skipped; a field that is not a number reads as NaN.
+    /// Read a CSV file of numbers with one header line (the `csv` crate:
+    /// quoted fields, surrounding spaces trimmed). Empty lines are skipped;
+    /// a field that is not a number reads as NaN.
     pub fn read(path: &Path) -> Result<Csv> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         Ok(Self::parse(&text))
@@ -34,15 +35,22 @@ impl Csv {
 
     /// Parse CSV text (see [`Csv::read`]).
     pub fn parse(text: &str) -> Csv {
-        let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-        let headers = lines
+        let mut records = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(text.as_bytes())
+            .into_records()
+            .filter_map(|r| r.ok())
+            .filter(|r| r.iter().any(|f| !f.is_empty()));
+        let headers = records
             .next()
-            .map(|h| h.split(',').map(|s| s.trim().to_string()).collect())
+            .map(|h| h.iter().map(str::to_string).collect())
             .unwrap_or_default();
-        let rows = lines
-            .map(|l| {
-                l.split(',')
-                    .map(|s| s.trim().parse::<f64>().unwrap_or(f64::NAN))
+        let rows = records
+            .map(|r| {
+                r.iter()
+                    .map(|s| s.parse::<f64>().unwrap_or(f64::NAN))
                     .collect()
             })
             .collect();

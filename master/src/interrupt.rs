@@ -78,3 +78,21 @@ pub fn abort_at_tick() -> Option<u64> {
         .ok()
         .and_then(|s| s.trim().parse().ok())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The handlers are installed (once, however often asked) and a
+    /// SIGTERM sets the flag instead of ending the process.
+    #[test]
+    fn a_signal_requests_a_stop() {
+        install().unwrap();
+        install().unwrap();
+        reset();
+        assert!(!requested());
+        signal_hook::low_level::raise(SIGTERM).unwrap();
+        assert!(requested(), "the handler set the flag");
+        reset();
+    }
+}

@@ -27,7 +27,7 @@
 //!  pressure ────────── pressure_map.csv (rings of the target face × time)
 //!                          v
 //!  figures ─────────── force.png, energy.png, pressure_map.png
-//!  run::run ── summary.json (last), exit status
+//!  run::run_with ── the run pipeline: plan, FMUs, setup, step, summary.json (last)
 //!                          v
 //!  report (report.md) · sweep (sweep.csv, trend plots) · study (sensitivity.csv, tornado.png)
 //! ```
@@ -43,7 +43,9 @@
 //!   ([`scenario::SCHEMA`]).
 //! - [`mapping`]: the single table from scenario fields to FMU names.
 //! - [`package`]: `hail fmu build`.
-//! - [`run`]: `hail run` (CSV, JSON, figures, the pressure map).
+//! - [`run`]: `hail run` / `hail resume` / every sweep case: the run
+//!   pipeline (plan the case, build or reuse the FMUs, instantiate and
+//!   initialise, step with observers, summarise).
 //! - [`pressure`]: the contact-pressure map observer (rings × time).
 //! - [`figures`]: `force.png`, `energy.png`, `pressure_map.png` of a run;
 //!   the mass-flow reference curve.
@@ -51,8 +53,9 @@
 //! - [`report`]: `hail report DIR` (`report.md`, `report.html`).
 //! - [`sweep`]: `hail sweep` (cartesian product of `--vary` values, run
 //!   in parallel, `sweep.csv` and trend plots); the batch runner.
-//! - [`checkpoint`]: `hail run --checkpoint-every`, `hail resume`
-//!   (`DIR/checkpoint/`: unit states, observers, resolved scenario).
+//! - [`checkpoint`]: `hail run --checkpoint-every`, Ctrl-C, and what
+//!   `hail resume` ([`run::resume`]) continues from (`DIR/checkpoint/`:
+//!   unit states, observers, resolved scenario).
 //! - [`interrupt`]: Ctrl-C / SIGTERM stop at the next step (exit 130).
 //! - [`memory`]: refuse scenarios that cannot fit in memory (exit 2).
 //! - [`study`]: `hail study` (one-at-a-time parametric study,

@@ -15,9 +15,9 @@
 //! Output: `DIR/pressure_map.csv` (`time_s`, then one column per ring,
 //! `p_r<centre radius>m_Pa`), compressive positive.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use crate::cosim::observers::CsvSink;
 use crate::cosim::{Execution, Observer, Values, VarRef};
 use crate::error::{Error, Result};
 
@@ -153,11 +153,14 @@ impl Rings {
 
     /// CSV header: `time_s,p_r0.0040m_Pa,...`.
     pub fn header(&self) -> String {
-        let mut h = String::from("time_s");
-        for c in &self.centres {
-            h.push_str(&format!(",p_r{c:.4}m_Pa"));
-        }
-        h
+        self.header_fields().join(",")
+    }
+
+    /// The header's fields.
+    pub fn header_fields(&self) -> Vec<String> {
+        std::iter::once("time_s".to_string())
+            .chain(self.centres.iter().map(|c| format!("p_r{c:.4}m_Pa")))
+            .collect()
     }
 }
 
@@ -170,7 +173,7 @@ pub struct PressureMapObserver {
     interval_ticks: u64,
     refs: Option<(VarRef, VarRef, VarRef)>,
     rings: Option<Rings>,
-    out: Option<std::io::BufWriter<std::fs::File>>,
+    out: Option<CsvSink>,
     /// Rows written.
     pub rows: u64,
     /// Why no map is written (a bad surface must not stop the run).
@@ -205,7 +208,7 @@ impl PressureMapObserver {
     /// Flush and move the file into place.
     pub fn finish(&mut self) -> Result<()> {
         if let Some(mut w) = self.out.take() {
-            w.flush().map_err(|e| Error::io(&self.tmp, e))?;
+            w.flush()?;
             drop(w);
             std::fs::rename(&self.tmp, &self.path).map_err(|e| Error::io(&self.path, e))?;
         }
@@ -220,10 +223,7 @@ impl PressureMapObserver {
         let Some(w) = &mut self.out else {
             return Ok(None);
         };
-        w.flush().map_err(|e| Error::io(&self.tmp, e))?;
-        let bytes = std::fs::metadata(&self.tmp)
-            .map_err(|e| Error::io(&self.tmp, e))?
-            .len();
+        let bytes = w.flush()?;
         Ok(Some(crate::cosim::observers::CsvMark {
             bytes,
             rows: self.rows,
@@ -249,15 +249,13 @@ impl PressureMapObserver {
         // the header and the t = 0 row to a new file, dropped here).
         self.observe(exec)?;
         if let Some(mut w) = self.out.take() {
-            w.flush().map_err(|e| Error::io(&self.tmp, e))?;
+            w.flush()?;
         }
         let _ = std::fs::remove_file(&self.tmp);
         self.rows = 0;
         if let (Some(mark), true) = (mark, aside.is_file()) {
             std::fs::rename(&aside, &self.tmp).map_err(|e| Error::io(&self.tmp, e))?;
-            self.out = Some(crate::cosim::observers::reopen_for_append(
-                &self.path, &self.tmp, mark,
-            )?);
+            self.out = Some(CsvSink::append(&self.path, &self.tmp, mark)?);
             self.rows = mark.rows;
         }
         Ok(())
@@ -306,10 +304,7 @@ impl Observer for PressureMapObserver {
                     return Ok(());
                 }
             };
-            let file = std::fs::File::create(&self.tmp).map_err(|e| Error::io(&self.tmp, e))?;
-            let mut w = std::io::BufWriter::new(file);
-            writeln!(w, "{}", rings.header()).map_err(|e| Error::io(&self.tmp, e))?;
-            self.out = Some(w);
+            self.out = Some(CsvSink::create(&self.tmp, rings.header_fields())?);
             self.rings = Some(rings);
         }
         if exec.ticks() % self.interval_ticks != 0 {
@@ -317,14 +312,8 @@ impl Observer for PressureMapObserver {
         }
         let rings = self.rings.as_ref().expect("set above");
         let p = rings.pressures(reals(exec.value(f)));
-        let mut line = format!("{:e}", exec.time());
-        for v in p {
-            line.push_str(&format!(",{v:e}"));
-        }
-        line.push('\n');
         if let Some(w) = &mut self.out {
-            w.write_all(line.as_bytes())
-                .map_err(|e| Error::io(&self.tmp, e))?;
+            w.row(exec.time(), p)?;
         }
         self.rows += 1;
         Ok(())

@@ -73,6 +73,10 @@ fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_slice(&read(&dir.join("summary.json"))).unwrap()
 }
 
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
 fn same_csv(a: &Path, b: &Path) {
     for f in ["forces.csv", "energy.csv"] {
         assert!(read(&a.join(f)) == read(&b.join(f)), "{f} differs");
@@ -215,7 +219,6 @@ fn resume_loads_the_reused_fmus_again() {
         }
         v
     };
-    let strs = |v: &[String]| v.iter().map(String::as_str).collect::<Vec<_>>().clone();
     let va = args(&a, None);
     assert_eq!(hail(&strs(&va), &[]).0, 0);
     let vb = args(&b, Some(&a.join("fmus")));

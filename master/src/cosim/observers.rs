@@ -2,13 +2,106 @@
 //!
 //! Files are written to `NAME.tmp` next to the target and renamed into
 //! place by [`CsvObserver::finish`], so a reader never sees a half-written
-//! file under the final name.
+//! file under the final name. The CSV itself is written by the `csv`
+//! crate ([`CsvSink`]): numbers as `{:e}` (shortest round-trip, so the
+//! file reads back bit for bit), `\n` line ends, fields quoted only where
+//! CSV needs it.
 
+use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::{Execution, Observer, VarRef};
 use crate::error::{Error, Result};
+
+/// The file under a [`CsvSink`], counting the bytes that reach it.
+#[derive(Debug)]
+struct Counted {
+    file: std::fs::File,
+    bytes: u64,
+}
+
+impl Write for Counted {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.bytes += n as u64;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+/// A numeric CSV file being written (forces.csv, energy.csv,
+/// pressure_map.csv): the csv crate's buffered writer over the file,
+/// counting the bytes written (a checkpoint's [`CsvMark`]). A row
+/// allocates nothing once the field buffer has grown.
+pub struct CsvSink {
+    w: csv::Writer<Counted>,
+    path: PathBuf,
+    field: String,
+}
+
+impl std::fmt::Debug for CsvSink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CsvSink").field("path", &self.path).finish()
+    }
+}
+
+impl CsvSink {
+    fn over(file: std::fs::File, bytes: u64, path: &Path) -> Self {
+        CsvSink {
+            w: csv::WriterBuilder::new()
+                .terminator(csv::Terminator::Any(b'\n'))
+                .from_writer(Counted { file, bytes }),
+            path: path.to_path_buf(),
+            field: String::new(),
+        }
+    }
+
+    /// Create `path` with a header row.
+    pub fn create<I, S>(path: &Path, header: I) -> Result<Self>
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<[u8]>,
+    {
+        let f = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+        let mut s = Self::over(f, 0, path);
+        s.w.write_record(header).map_err(|e| s.err(e))?;
+        Ok(s)
+    }
+
+    /// Continue `path` from a checkpoint's mark: cut it to `mark.bytes` and
+    /// append (see [`reopen_for_append`]).
+    pub(crate) fn append(path: &Path, tmp: &Path, mark: CsvMark) -> Result<Self> {
+        let f = reopen_for_append(path, tmp, mark)?;
+        Ok(Self::over(f, mark.bytes, tmp))
+    }
+
+    /// One row: `time` then `values`, each as `{:e}`.
+    pub fn row(&mut self, time: f64, values: impl IntoIterator<Item = f64>) -> Result<()> {
+        for x in std::iter::once(time).chain(values) {
+            self.field.clear();
+            let _ = write!(self.field, "{x:e}");
+            self.w
+                .write_field(self.field.as_bytes())
+                .map_err(|e| Error::io(&self.path, e.into()))?;
+        }
+        self.w
+            .write_record(None::<&[u8]>)
+            .map_err(|e| Error::io(&self.path, e.into()))
+    }
+
+    /// Flush to the file; the bytes written so far.
+    pub fn flush(&mut self) -> Result<u64> {
+        self.w.flush().map_err(|e| Error::io(&self.path, e))?;
+        Ok(self.w.get_ref().bytes)
+    }
+
+    fn err(&self, e: csv::Error) -> Error {
+        Error::io(&self.path, e.into())
+    }
+}
 
 /// Where a CSV column takes its value from.
 #[derive(Debug, Clone)]
@@ -28,10 +121,8 @@ pub struct CsvObserver {
     columns: Vec<Column>,
     resolved: Vec<Vec<(VarRef, f64)>>,
     interval_ticks: u64,
-    out: Option<std::io::BufWriter<std::fs::File>>,
+    out: Option<CsvSink>,
     rows: u64,
-    /// Bytes written so far (header included).
-    bytes: u64,
 }
 
 /// Where a CSV file stood at a checkpoint.
@@ -44,11 +135,7 @@ pub struct CsvMark {
 
 /// Open `path.tmp` (or, after a clean stop, `path`) to continue it from
 /// `mark`: cut to `mark.bytes`, move to `tmp`, open for appending.
-pub(crate) fn reopen_for_append(
-    path: &Path,
-    tmp: &Path,
-    mark: CsvMark,
-) -> Result<std::io::BufWriter<std::fs::File>> {
+fn reopen_for_append(path: &Path, tmp: &Path, mark: CsvMark) -> Result<std::fs::File> {
     let src = if tmp.is_file() { tmp } else { path };
     let f = std::fs::OpenOptions::new()
         .write(true)
@@ -72,11 +159,10 @@ pub(crate) fn reopen_for_append(
     if src != tmp {
         std::fs::rename(src, tmp).map_err(|e| Error::io(tmp, e))?;
     }
-    let f = std::fs::OpenOptions::new()
+    std::fs::OpenOptions::new()
         .append(true)
         .open(tmp)
-        .map_err(|e| Error::io(tmp, e))?;
-    Ok(std::io::BufWriter::new(f))
+        .map_err(|e| Error::io(tmp, e))
 }
 
 impl CsvObserver {
@@ -97,17 +183,17 @@ impl CsvObserver {
             interval_ticks: interval_ticks.max(1),
             out: None,
             rows: 0,
-            bytes: 0,
         }
     }
 
     /// Flush and say where the file stands (for a checkpoint).
     pub fn checkpoint(&mut self) -> Result<CsvMark> {
-        if let Some(w) = &mut self.out {
-            w.flush().map_err(|e| Error::io(&self.tmp, e))?;
-        }
+        let bytes = match &mut self.out {
+            Some(w) => w.flush()?,
+            None => 0,
+        };
         Ok(CsvMark {
-            bytes: self.bytes,
+            bytes,
             rows: self.rows,
         })
     }
@@ -115,8 +201,7 @@ impl CsvObserver {
     /// Continue the file of an interrupted run from a checkpoint's mark
     /// (instead of the first observation creating it).
     pub fn resume(&mut self, mark: CsvMark) -> Result<()> {
-        self.out = Some(reopen_for_append(&self.path, &self.tmp, mark)?);
-        self.bytes = mark.bytes;
+        self.out = Some(CsvSink::append(&self.path, &self.tmp, mark)?);
         self.rows = mark.rows;
         Ok(())
     }
@@ -124,25 +209,15 @@ impl CsvObserver {
     /// Create the file (at the first observation, so a run that fails
     /// before its first step leaves no file behind).
     fn open(&mut self) -> Result<()> {
-        let f = std::fs::File::create(&self.tmp).map_err(|e| Error::io(&self.tmp, e))?;
-        let mut w = std::io::BufWriter::new(f);
-        let mut line = String::from("time_s");
-        for h in &self.headers {
-            line.push(',');
-            line.push_str(h);
-        }
-        line.push('\n');
-        w.write_all(line.as_bytes())
-            .map_err(|e| Error::io(&self.tmp, e))?;
-        self.bytes = line.len() as u64;
-        self.out = Some(w);
+        let header = std::iter::once("time_s").chain(self.headers.iter().map(String::as_str));
+        self.out = Some(CsvSink::create(&self.tmp, header)?);
         Ok(())
     }
 
     /// Flush and move the file into place.
     pub fn finish(&mut self) -> Result<()> {
         if let Some(mut w) = self.out.take() {
-            w.flush().map_err(|e| Error::io(&self.tmp, e))?;
+            w.flush()?;
             drop(w);
             std::fs::rename(&self.tmp, &self.path).map_err(|e| Error::io(&self.path, e))?;
         }
@@ -181,19 +256,15 @@ impl Observer for CsvObserver {
         if self.out.is_none() {
             self.open()?;
         }
-        let mut line = format!("{:e}", exec.time());
-        for refs in &self.resolved {
-            let x: f64 = refs.iter().map(|&(r, w)| w * exec.value(r).scalar()).sum();
+        let values = self
+            .resolved
+            .iter()
+            .map(|refs| refs.iter().map(|&(r, w)| w * exec.value(r).scalar()).sum())
             // No negative zero in the files.
-            let x = if x == 0.0 { 0.0 } else { x };
-            line.push_str(&format!(",{x:e}"));
-        }
-        line.push('\n');
+            .map(|x: f64| if x == 0.0 { 0.0 } else { x });
         if let Some(w) = &mut self.out {
-            w.write_all(line.as_bytes())
-                .map_err(|e| Error::io(&self.tmp, e))?;
+            w.row(exec.time(), values)?;
         }
-        self.bytes += line.len() as u64;
         self.rows += 1;
         Ok(())
     }

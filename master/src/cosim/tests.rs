@@ -449,3 +449,52 @@ fn multi_rate_transfer_conserves_impulse() {
         vec![0.0, 1.0, 2.0]
     );
 }
+
+/// The CSV writer and reader (the `csv` crate): the bytes of a row are
+/// the `{:e}` numbers joined by commas, the byte count at a mark is the
+/// file's length, a resumed file continues exactly there, and every value
+/// reads back bit for bit.
+#[test]
+fn csv_sink_rows_marks_and_read_back() {
+    use crate::cosim::observers::{CsvMark, CsvSink};
+    let dir = std::env::temp_dir().join(format!("hail-csv-sink-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (path, tmp) = (dir.join("x.csv"), dir.join("x.csv.tmp"));
+    let vals = [0.1 + 0.2, -1.5e-300, 6.02214076e23, 0.0, -0.0];
+    let mut w = CsvSink::create(&tmp, ["time_s", "a", "b", "c", "d", "e"]).unwrap();
+    w.row(0.0, vals).unwrap();
+    let bytes = w.flush().unwrap();
+    let expected = "time_s,a,b,c,d,e\n0e0,3.0000000000000004e-1,-1.5e-300,6.02214076e23,0e0,-0e0\n";
+    assert_eq!(std::fs::read_to_string(&tmp).unwrap(), expected);
+    assert_eq!(bytes, expected.len() as u64);
+    w.row(1e-7, vals).unwrap();
+    w.flush().unwrap();
+    drop(w);
+    // Resume at the mark after the first row: the second row is cut off.
+    let mark = CsvMark { bytes, rows: 1 };
+    let mut w = CsvSink::append(&path, &tmp, mark).unwrap();
+    w.row(2e-7, [1.0; 5]).unwrap();
+    let total = w.flush().unwrap();
+    let text = std::fs::read_to_string(&tmp).unwrap();
+    assert_eq!(text.len() as u64, total);
+    assert!(text.ends_with("\n2e-7,1e0,1e0,1e0,1e0,1e0\n"), "{text}");
+    assert_eq!(text.lines().count(), 3);
+    let csv = crate::figures::Csv::parse(&text);
+    assert_eq!(csv.headers, ["time_s", "a", "b", "c", "d", "e"]);
+    for (x, y) in csv.rows[0][1..].iter().zip(vals) {
+        assert_eq!(x.to_bits(), y.to_bits());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The reader takes quoted fields, surrounding spaces and blank lines.
+#[test]
+fn csv_reader_quotes_spaces_blank_lines() {
+    let c = crate::figures::Csv::parse(
+        "\"time_s\", \"force, N\"\n\n1e-6, 2.5\n  \n2e-6,\"3\"\n3e-6,oops\n",
+    );
+    assert_eq!(c.headers, ["time_s", "force, N"]);
+    assert_eq!(c.rows.len(), 3);
+    assert_eq!(c.column("force, N").unwrap()[..2], [2.5, 3.0]);
+    assert!(c.column("force, N").unwrap()[2].is_nan());
+}

@@ -15,6 +15,7 @@
 //! as plain C `int`s, so an FMU returning garbage cannot cause undefined
 //! behaviour here.
 
+mod core;
 pub mod md;
 mod v2;
 mod v3;

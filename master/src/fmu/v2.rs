@@ -8,7 +8,8 @@ use std::sync::Arc;
 use fmi_export::ffi::{fmi2CallbackFunctions, fmi2Type};
 use fmi_export::host::{fmi2_callbacks, LogSink};
 
-use super::{check_len, file_uri, status_name, sym, ModelDescription, ModelVariable, StateHandle};
+use super::core::InstanceCore;
+use super::{check_len, file_uri, sym, ModelDescription, ModelVariable, StateHandle};
 use crate::error::{Error, Result};
 
 type Comp = *mut c_void;
@@ -95,14 +96,9 @@ impl Api2 {
 pub struct Fmu2Instance {
     api: Arc<Api2>,
     comp: Comp,
-    name: String,
-    // Both must outlive `comp` (the FMU may keep the pointers).
+    // Must outlive `comp` (the FMU may keep the pointer), as the core's sink.
     _callbacks: Box<fmi2CallbackFunctions>,
-    sink: Box<LogSink>,
-    initialised: bool,
-    stepped: bool,
-    terminated: bool,
-    states: Vec<*mut c_void>,
+    core: InstanceCore,
 }
 
 // SAFETY: an instance is used from one thread at a time (&mut self for
@@ -135,46 +131,30 @@ impl Fmu2Instance {
             )
         };
         if comp.is_null() {
-            return Err(Error::FmiCall {
-                instance: name.to_string(),
-                call: "fmi2Instantiate".into(),
-                status: "NULL".into(),
-                log: sink.take().iter().map(|r| r.to_string()).collect(),
-                before_stepping: true,
-            });
+            return Err(InstanceCore::instantiate_failed(
+                name,
+                "fmi2Instantiate",
+                &sink,
+            ));
         }
         Ok(Fmu2Instance {
             api,
             comp,
-            name: name.to_string(),
             _callbacks: callbacks,
-            sink,
-            initialised: false,
-            stepped: false,
-            terminated: false,
-            states: Vec::new(),
+            core: InstanceCore::new("fmi2", name, sink),
         })
     }
 
     pub fn name(&self) -> &str {
-        &self.name
+        &self.core.name
     }
 
     pub fn take_log(&self) -> Vec<String> {
-        self.sink.take().iter().map(|r| r.to_string()).collect()
+        self.core.take_log()
     }
 
     fn check(&self, call: &str, st: St) -> Result<()> {
-        match st {
-            0 | 1 => Ok(()),
-            s => Err(Error::FmiCall {
-                instance: self.name.clone(),
-                call: call.to_string(),
-                status: format!("fmi2{}", status_name(s)),
-                log: self.take_log(),
-                before_stepping: !self.stepped,
-            }),
-        }
+        self.core.check(call, st)
     }
 
     pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
@@ -193,7 +173,7 @@ impl Fmu2Instance {
         // SAFETY: live component.
         let st = unsafe { (self.api.enter_init)(self.comp) };
         self.check("fmi2EnterInitializationMode", st)?;
-        self.initialised = true;
+        self.core.initialised = true;
         Ok(())
     }
 
@@ -204,24 +184,23 @@ impl Fmu2Instance {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
-        self.stepped = true;
+        self.core.stepped = true;
         // SAFETY: live component.
         let st = unsafe { (self.api.do_step)(self.comp, t, h, 1) };
         self.check("fmi2DoStep", st)
     }
 
     pub fn terminate(&mut self) -> Result<()> {
-        if self.terminated || !self.initialised {
+        if !self.core.terminate_due() {
             return Ok(());
         }
-        self.terminated = true;
         // SAFETY: live component.
         let st = unsafe { (self.api.terminate)(self.comp) };
         self.check("fmi2Terminate", st)
     }
 
     pub fn get_real(&mut self, v: &ModelVariable, out: &mut [f64]) -> Result<()> {
-        check_len(&self.name, v, out.len())?;
+        check_len(&self.core.name, v, out.len())?;
         // SAFETY: vrs and out have v.len elements.
         let st = unsafe {
             (self.api.get_real)(self.comp, v.vrs.as_ptr(), v.vrs.len(), out.as_mut_ptr())
@@ -230,7 +209,7 @@ impl Fmu2Instance {
     }
 
     pub fn set_real(&mut self, v: &ModelVariable, vals: &[f64]) -> Result<()> {
-        check_len(&self.name, v, vals.len())?;
+        check_len(&self.core.name, v, vals.len())?;
         // SAFETY: vrs and vals have v.len elements.
         let st =
             unsafe { (self.api.set_real)(self.comp, v.vrs.as_ptr(), v.vrs.len(), vals.as_ptr()) };
@@ -238,7 +217,7 @@ impl Fmu2Instance {
     }
 
     pub fn get_int(&mut self, v: &ModelVariable, out: &mut [i32]) -> Result<()> {
-        check_len(&self.name, v, out.len())?;
+        check_len(&self.core.name, v, out.len())?;
         // SAFETY: as get_real.
         let st = unsafe {
             (self.api.get_integer)(self.comp, v.vrs.as_ptr(), v.vrs.len(), out.as_mut_ptr())
@@ -247,7 +226,7 @@ impl Fmu2Instance {
     }
 
     pub fn set_int(&mut self, v: &ModelVariable, vals: &[i32]) -> Result<()> {
-        check_len(&self.name, v, vals.len())?;
+        check_len(&self.core.name, v, vals.len())?;
         // SAFETY: as set_real.
         let st = unsafe {
             (self.api.set_integer)(self.comp, v.vrs.as_ptr(), v.vrs.len(), vals.as_ptr())
@@ -256,7 +235,7 @@ impl Fmu2Instance {
     }
 
     pub fn get_bool(&mut self, v: &ModelVariable, out: &mut [bool]) -> Result<()> {
-        check_len(&self.name, v, out.len())?;
+        check_len(&self.core.name, v, out.len())?;
         let mut raw = vec![0 as c_int; out.len()];
         // SAFETY: as get_real.
         let st = unsafe {
@@ -270,7 +249,7 @@ impl Fmu2Instance {
     }
 
     pub fn set_bool(&mut self, v: &ModelVariable, vals: &[bool]) -> Result<()> {
-        check_len(&self.name, v, vals.len())?;
+        check_len(&self.core.name, v, vals.len())?;
         let raw: Vec<c_int> = vals.iter().map(|&b| b as c_int).collect();
         // SAFETY: as set_real.
         let st =
@@ -283,21 +262,11 @@ impl Fmu2Instance {
         // SAFETY: live component; s receives a new state.
         let st = unsafe { (self.api.get_state)(self.comp, &mut s) };
         self.check("fmi2GetFMUstate", st)?;
-        self.states.push(s);
-        Ok(StateHandle(self.states.len() - 1))
+        Ok(self.core.push_state(s))
     }
 
     fn state(&self, h: StateHandle) -> Result<*mut c_void> {
-        match self.states.get(h.0) {
-            Some(s) if !s.is_null() => Ok(*s),
-            _ => Err(Error::FmiCall {
-                instance: self.name.clone(),
-                call: "FMU state".into(),
-                status: "invalid or freed state handle".into(),
-                log: Vec::new(),
-                before_stepping: false,
-            }),
-        }
+        self.core.state(h)
     }
 
     pub fn set_state(&mut self, h: StateHandle) -> Result<()> {
@@ -311,7 +280,7 @@ impl Fmu2Instance {
         let mut s = self.state(h)?;
         // SAFETY: s is a live state of this component.
         let st = unsafe { (self.api.free_state)(self.comp, &mut s) };
-        self.states[h.0] = std::ptr::null_mut();
+        self.core.forget_state(h);
         self.check("fmi2FreeFMUstate", st)
     }
 
@@ -340,20 +309,16 @@ impl Fmu2Instance {
             )
         };
         self.check("fmi2DeSerializeFMUstate", st)?;
-        self.states.push(s);
-        Ok(StateHandle(self.states.len() - 1))
+        Ok(self.core.push_state(s))
     }
 }
 
 impl Drop for Fmu2Instance {
     fn drop(&mut self) {
         let _ = self.terminate();
-        for s in std::mem::take(&mut self.states) {
-            if !s.is_null() {
-                let mut s = s;
-                // SAFETY: live state of this component.
-                unsafe { (self.api.free_state)(self.comp, &mut s) };
-            }
+        for mut s in self.core.take_live_states() {
+            // SAFETY: live state of this component.
+            unsafe { (self.api.free_state)(self.comp, &mut s) };
         }
         // SAFETY: comp is live and never used again.
         unsafe { (self.api.free_instance)(self.comp) };

@@ -8,8 +8,9 @@ use std::sync::Arc;
 use fmi_export::ffi::{fmi3IntermediateUpdateCallback, fmi3LogMessageCallback};
 use fmi_export::host::{fmi3_log_message, LogSink};
 
+use super::core::InstanceCore;
 use super::v2::cstring;
-use super::{check_len, status_name, sym, ModelDescription, ModelVariable, StateHandle};
+use super::{check_len, sym, ModelDescription, ModelVariable, StateHandle};
 use crate::error::{Error, Result};
 
 type Inst = *mut c_void;
@@ -100,12 +101,7 @@ impl Api3 {
 pub struct Fmu3Instance {
     api: Arc<Api3>,
     inst: Inst,
-    name: String,
-    sink: Box<LogSink>,
-    initialised: bool,
-    stepped: bool,
-    terminated: bool,
-    states: Vec<*mut c_void>,
+    core: InstanceCore,
 }
 
 // SAFETY: see Fmu2Instance.
@@ -144,45 +140,29 @@ impl Fmu3Instance {
             )
         };
         if inst.is_null() {
-            return Err(Error::FmiCall {
-                instance: name.to_string(),
-                call: "fmi3InstantiateCoSimulation".into(),
-                status: "NULL".into(),
-                log: sink.take().iter().map(|r| r.to_string()).collect(),
-                before_stepping: true,
-            });
+            return Err(InstanceCore::instantiate_failed(
+                name,
+                "fmi3InstantiateCoSimulation",
+                &sink,
+            ));
         }
         Ok(Fmu3Instance {
             api,
             inst,
-            name: name.to_string(),
-            sink,
-            initialised: false,
-            stepped: false,
-            terminated: false,
-            states: Vec::new(),
+            core: InstanceCore::new("fmi3", name, sink),
         })
     }
 
     pub fn name(&self) -> &str {
-        &self.name
+        &self.core.name
     }
 
     pub fn take_log(&self) -> Vec<String> {
-        self.sink.take().iter().map(|r| r.to_string()).collect()
+        self.core.take_log()
     }
 
     fn check(&self, call: &str, st: St) -> Result<()> {
-        match st {
-            0 | 1 => Ok(()),
-            s => Err(Error::FmiCall {
-                instance: self.name.clone(),
-                call: call.to_string(),
-                status: format!("fmi3{}", status_name(s)),
-                log: self.take_log(),
-                before_stepping: !self.stepped,
-            }),
-        }
+        self.core.check(call, st)
     }
 
     pub fn enter_initialization_mode(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
@@ -198,7 +178,7 @@ impl Fmu3Instance {
             )
         };
         self.check("fmi3EnterInitializationMode", st)?;
-        self.initialised = true;
+        self.core.initialised = true;
         Ok(())
     }
 
@@ -209,7 +189,7 @@ impl Fmu3Instance {
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
-        self.stepped = true;
+        self.core.stepped = true;
         let (mut ev, mut term, mut early) = (false, false, false);
         let mut last = t;
         // SAFETY: live instance, valid out pointers.
@@ -221,7 +201,7 @@ impl Fmu3Instance {
         self.check("fmi3DoStep", st)?;
         if term {
             return Err(Error::FmiCall {
-                instance: self.name.clone(),
+                instance: self.core.name.clone(),
                 call: "fmi3DoStep".into(),
                 status: format!("terminateSimulation requested at t = {last:e} s"),
                 log: self.take_log(),
@@ -232,17 +212,16 @@ impl Fmu3Instance {
     }
 
     pub fn terminate(&mut self) -> Result<()> {
-        if self.terminated || !self.initialised {
+        if !self.core.terminate_due() {
             return Ok(());
         }
-        self.terminated = true;
         // SAFETY: live instance.
         let st = unsafe { (self.api.terminate)(self.inst) };
         self.check("fmi3Terminate", st)
     }
 
     pub fn get_real(&mut self, v: &ModelVariable, out: &mut [f64]) -> Result<()> {
-        check_len(&self.name, v, out.len())?;
+        check_len(&self.core.name, v, out.len())?;
         // SAFETY: out has v.len values for the vrs.
         let st = unsafe {
             (self.api.get_f64)(
@@ -257,7 +236,7 @@ impl Fmu3Instance {
     }
 
     pub fn set_real(&mut self, v: &ModelVariable, vals: &[f64]) -> Result<()> {
-        check_len(&self.name, v, vals.len())?;
+        check_len(&self.core.name, v, vals.len())?;
         // SAFETY: as get_real.
         let st = unsafe {
             (self.api.set_f64)(
@@ -272,7 +251,7 @@ impl Fmu3Instance {
     }
 
     pub fn get_int(&mut self, v: &ModelVariable, out: &mut [i32]) -> Result<()> {
-        check_len(&self.name, v, out.len())?;
+        check_len(&self.core.name, v, out.len())?;
         // SAFETY: as get_real.
         let st = unsafe {
             (self.api.get_i32)(
@@ -287,7 +266,7 @@ impl Fmu3Instance {
     }
 
     pub fn set_int(&mut self, v: &ModelVariable, vals: &[i32]) -> Result<()> {
-        check_len(&self.name, v, vals.len())?;
+        check_len(&self.core.name, v, vals.len())?;
         // SAFETY: as get_real.
         let st = unsafe {
             (self.api.set_i32)(
@@ -302,7 +281,7 @@ impl Fmu3Instance {
     }
 
     pub fn get_bool(&mut self, v: &ModelVariable, out: &mut [bool]) -> Result<()> {
-        check_len(&self.name, v, out.len())?;
+        check_len(&self.core.name, v, out.len())?;
         // SAFETY: as get_real.
         let st = unsafe {
             (self.api.get_bool)(
@@ -317,7 +296,7 @@ impl Fmu3Instance {
     }
 
     pub fn set_bool(&mut self, v: &ModelVariable, vals: &[bool]) -> Result<()> {
-        check_len(&self.name, v, vals.len())?;
+        check_len(&self.core.name, v, vals.len())?;
         // SAFETY: as get_real.
         let st = unsafe {
             (self.api.set_bool)(
@@ -336,21 +315,11 @@ impl Fmu3Instance {
         // SAFETY: live instance.
         let st = unsafe { (self.api.get_state)(self.inst, &mut s) };
         self.check("fmi3GetFMUState", st)?;
-        self.states.push(s);
-        Ok(StateHandle(self.states.len() - 1))
+        Ok(self.core.push_state(s))
     }
 
     fn state(&self, h: StateHandle) -> Result<*mut c_void> {
-        match self.states.get(h.0) {
-            Some(s) if !s.is_null() => Ok(*s),
-            _ => Err(Error::FmiCall {
-                instance: self.name.clone(),
-                call: "FMU state".into(),
-                status: "invalid or freed state handle".into(),
-                log: Vec::new(),
-                before_stepping: false,
-            }),
-        }
+        self.core.state(h)
     }
 
     pub fn set_state(&mut self, h: StateHandle) -> Result<()> {
@@ -364,7 +333,7 @@ impl Fmu3Instance {
         let mut s = self.state(h)?;
         // SAFETY: live state.
         let st = unsafe { (self.api.free_state)(self.inst, &mut s) };
-        self.states[h.0] = std::ptr::null_mut();
+        self.core.forget_state(h);
         self.check("fmi3FreeFMUState", st)
     }
 
@@ -386,20 +355,16 @@ impl Fmu3Instance {
         // SAFETY: valid buffer.
         let st = unsafe { (self.api.deserialize)(self.inst, bytes.as_ptr(), bytes.len(), &mut s) };
         self.check("fmi3DeserializeFMUState", st)?;
-        self.states.push(s);
-        Ok(StateHandle(self.states.len() - 1))
+        Ok(self.core.push_state(s))
     }
 }
 
 impl Drop for Fmu3Instance {
     fn drop(&mut self) {
         let _ = self.terminate();
-        for s in std::mem::take(&mut self.states) {
-            if !s.is_null() {
-                let mut s = s;
-                // SAFETY: live state of this instance.
-                unsafe { (self.api.free_state)(self.inst, &mut s) };
-            }
+        for mut s in self.core.take_live_states() {
+            // SAFETY: live state of this instance.
+            unsafe { (self.api.free_state)(self.inst, &mut s) };
         }
         // SAFETY: live instance, never used again.
         unsafe { (self.api.free_instance)(self.inst) };
