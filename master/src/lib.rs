@@ -49,8 +49,10 @@
 //!   the mass-flow reference curve.
 //! - [`plot`]: PNG line charts, tornado charts and maps (plotters).
 //! - [`report`]: `hail report DIR` (`report.md`, `report.html`).
-//! - [`sweep`]: `hail sweep` (cartesian product of `--vary` values, run
-//!   in parallel, `sweep.csv` and trend plots); the batch runner.
+//! - [`sweep`]: `hail sweep` (cartesian product of `--vary` values,
+//!   `sweep.csv` and trend plots).
+//! - [`plan`]: a sweep or study as a plan (`DIR/plan.json`, FMUs built
+//!   once), `--run-case`, `--collect`, the local runner, `progress.json`.
 //! - [`checkpoint`]: `hail run --checkpoint-every`, `hail resume`
 //!   (`DIR/checkpoint/`: unit states, observers, resolved scenario).
 //! - [`interrupt`]: Ctrl-C / SIGTERM stop at the next step (exit 130).
@@ -66,6 +68,7 @@ pub mod interrupt;
 pub mod mapping;
 pub mod memory;
 pub mod package;
+pub mod plan;
 pub mod plot;
 pub mod pressure;
 pub mod report;

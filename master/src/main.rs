@@ -83,29 +83,56 @@ enum Cmd {
     },
     /// Print the documentation of every scenario field (Markdown).
     ScenarioDoc,
-    /// Run every combination of the varied values: DIR/<k>-<key=value,...>/,
-    /// DIR/sweep.csv, DIR/<quantity>_vs_<key>.png. Exit 1 if any point failed.
+    /// Run every combination of the varied values: DIR/plan.json, DIR/<k>-<key=value,...>/,
+    /// DIR/sweep.csv, DIR/<quantity>_vs_<key>.png, DIR/progress.json. Exit 1 if any point is
+    /// not completed. A plan can also be run case by case anywhere (--plan-only, --run-case,
+    /// --collect; hail-dask): see docs/sweeps.md.
+    #[command(group(clap::ArgGroup::new("mode").args(["run_case", "collect", "status"])))]
     Sweep {
         /// Base scenario file.
-        scenario: PathBuf,
+        #[arg(required_unless_present = "mode")]
+        scenario: Option<PathBuf>,
         /// A field and its values, e.g. --vary projectile.velocity_mps=40,70,100,150 (repeatable: cartesian product).
-        #[arg(long = "vary", value_name = "KEY=V1,V2,...", required = true)]
+        #[arg(long = "vary", value_name = "KEY=V1,V2,...", required_unless_present = "mode", conflicts_with = "mode")]
         vary: Vec<String>,
-        /// Output directory.
-        #[arg(long)]
-        out: PathBuf,
+        /// Output directory (the plan's folder).
+        #[arg(long, required_unless_present = "mode", conflicts_with = "mode")]
+        out: Option<PathBuf>,
         /// Override a field of every point, like `hail run --set`.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
+        #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "mode")]
         set: Vec<String>,
         /// Points run at the same time (each gets cores / jobs threads unless run.threads is set).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = 1, conflicts_with = "mode")]
         jobs: usize,
         /// FMI version of the FMUs.
-        #[arg(long, value_enum, default_value = "2")]
+        #[arg(long, value_enum, default_value = "2", conflicts_with = "mode")]
         fmi: Fmi,
+        /// Write DIR/plan.json (every case: scenario, --set, folder) and build the FMUs into
+        /// DIR/fmus/, run nothing.
+        #[arg(long, conflicts_with = "mode")]
+        plan_only: bool,
+        /// Run case K of the plan in DIR with the code of `hail run` (a completed case is not
+        /// run again; an interrupted one resumes). What a cluster task runs.
+        #[arg(long, num_args = 2, value_names = ["DIR", "K"])]
+        run_case: Option<Vec<String>>,
+        /// Write DIR/sweep.csv (or sensitivity.csv) and the plots of the plan in DIR from the
+        /// cases that completed; list those missing or failed (exit 1 if any). Runs nothing.
+        #[arg(long, value_name = "DIR")]
+        collect: Option<PathBuf>,
+        /// Print the state of every case of the plan in DIR (completed, failed, interrupted,
+        /// incomplete, corrupt, not-run).
+        #[arg(long, value_name = "DIR")]
+        status: Option<PathBuf>,
+        /// With --status: print JSON.
+        #[arg(long, requires = "status")]
+        json: bool,
+        /// With --run-case: no progress bar.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// One-at-a-time parametric study (e.g. models/scenarios/parametric-study.toml):
-    /// DIR/sensitivity.csv, DIR/tornado.png. Exit 1 if any run failed.
+    /// DIR/plan.json, DIR/sensitivity.csv, DIR/tornado.png. Exit 1 if any run is not completed.
+    /// Its plan runs like a sweep's (`hail sweep --run-case` / `--collect`, hail-dask).
     Study {
         /// Study file: base scenario, overrides, [[parameter]] key, low/high (or low_factor/high_factor).
         study: PathBuf,
@@ -121,6 +148,9 @@ enum Cmd {
         /// FMI version of the FMUs.
         #[arg(long, value_enum, default_value = "2")]
         fmi: Fmi,
+        /// Write DIR/plan.json and the FMUs, run nothing.
+        #[arg(long)]
+        plan_only: bool,
     },
     /// Write DIR/report.md (and with --html DIR/report.html) for a run directory.
     Report {
@@ -165,23 +195,43 @@ fn band_peak(s: &hail::run::Summary, gauge: bool) -> String {
     line
 }
 
-/// One line per finished point of a sweep or study.
-fn progress(done: usize, total: usize, o: &hail::sweep::Outcome) {
+/// One line per finished point of a sweep or study, with the counts and the ETA.
+fn progress(f: &hail::plan::Finished) {
+    let o = &f.outcome;
+    let head = format!("[{}] {}", f.progress.line(), o.point.name);
     match &o.summary {
+        _ if f.skipped => eprintln!("{head}: already completed, not run again"),
         Some(s) if o.status == "completed" => eprintln!(
-            "[{done}/{total}] {}: {} (raw {:.3} kN), impulse {:.3} m v ({:.0} s)",
-            o.point.name,
+            "{head}: {} (raw {:.3} kN), impulse {:.3} m v ({:.0} s)",
             band_peak(s, false),
             s.peak_contact_force_N * 1e-3,
             s.impulse_ratio,
             s.wall_time_s
         ),
         _ => eprintln!(
-            "[{done}/{total}] {}: FAILED: {}",
-            o.point.name,
+            "{head}: {}: {}",
+            o.status.to_uppercase(),
             o.error.as_deref().unwrap_or("?")
         ),
     }
+}
+
+/// The cases of a collected plan that are not completed, and the exit code.
+fn report_collected(c: &hail::plan::Collected) -> u8 {
+    eprintln!(
+        "wrote {} and {} plots from {} of {} cases",
+        c.table.display(),
+        c.plots.len(),
+        c.rows.len() - c.missing.len(),
+        c.rows.len()
+    );
+    for (name, state, why) in &c.missing {
+        eprintln!("  {}: {name}: {why}", state.text());
+    }
+    for n in &c.notes {
+        eprintln!("note: {n}");
+    }
+    u8::from(!c.missing.is_empty())
 }
 
 fn overrides(set: &[String]) -> Result<Vec<Override>, hail::Error> {
@@ -222,6 +272,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 out: out.clone(),
                 progress: !quiet,
                 fmi_version: fmi.into(),
+                prebuilt_fmus: None,
             };
             let ctl = hail::checkpoint::RunControl {
                 checkpoint_every_s: checkpoint_every,
@@ -277,29 +328,57 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
             set,
             jobs,
             fmi,
+            plan_only,
+            run_case,
+            collect,
+            status,
+            json,
+            quiet,
         } => {
+            if let Some(rc) = run_case {
+                return run_one_case(&rc, quiet);
+            }
+            if let Some(dir) = status {
+                return print_status(&dir, json);
+            }
+            if let Some(dir) = collect {
+                let c = hail::plan::collect(&dir)?;
+                return Ok(report_collected(&c));
+            }
+            let (Some(scenario), Some(out)) = (scenario, out) else {
+                anyhow::bail!("hail sweep needs SCENARIO, --vary and --out (or --run-case / --collect / --status DIR)");
+            };
             let varies = vary
                 .iter()
                 .map(|v| hail::sweep::Vary::parse(v))
                 .collect::<Result<Vec<_>, _>>()?;
+            if plan_only {
+                let w = hail::sweep::plan_sweep(
+                    &scenario,
+                    &overrides(&set)?,
+                    &varies,
+                    fmi.into(),
+                    &out,
+                )?;
+                return Ok(report_plan(&w, &out));
+            }
             let opts = hail::sweep::BatchOptions {
                 jobs,
                 threads: None,
                 fmi_version: fmi.into(),
             };
-            let r = hail::sweep::sweep(
-                &scenario,
-                &overrides(&set)?,
-                &varies,
+            let w = hail::sweep::plan_sweep(&scenario, &overrides(&set)?, &varies, opts.fmi_version, &out)?;
+            report_plan(&w, &out);
+            hail::plan::run_local(
                 &out,
-                &opts,
+                &hail::plan::LocalOptions {
+                    jobs: opts.jobs,
+                    threads: opts.threads,
+                },
                 &progress,
             )?;
-            eprintln!("wrote {} and {} plots", r.table.display(), r.plots.len());
-            for n in &r.notes {
-                eprintln!("note: {n}");
-            }
-            Ok(u8::from(r.failed > 0))
+            let c = hail::plan::collect(&out)?;
+            Ok(report_collected(&c))
         }
         Cmd::Study {
             study,
@@ -307,26 +386,31 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
             set,
             jobs,
             fmi,
+            plan_only,
         } => {
             let st = hail::study::Study::load(&study, &overrides(&set)?)?;
-            let opts = hail::sweep::BatchOptions {
-                jobs,
-                threads: None,
-                fmi_version: fmi.into(),
-            };
-            let r = hail::study::run_study(&st, &out, &opts, &progress)?;
-            for row in &r.rows {
+            let w = hail::study::plan_study(&st, fmi.into(), &out)?;
+            report_plan(&w, &out);
+            if plan_only {
+                return Ok(0);
+            }
+            hail::plan::run_local(
+                &out,
+                &hail::plan::LocalOptions {
+                    jobs,
+                    threads: None,
+                },
+                &progress,
+            )?;
+            let c = hail::plan::collect(&out)?;
+            for row in &c.sensitivities {
                 let (l, h) = row.peak_change();
                 eprintln!(
                     "{:>12}: peak {:+.1} % (low) / {:+.1} % (high)",
                     row.param.label, l, h
                 );
             }
-            eprintln!("wrote {} and {} figures", r.table.display(), r.plots.len());
-            for n in &r.notes {
-                eprintln!("note: {n}");
-            }
-            Ok(u8::from(r.failed > 0))
+            Ok(report_collected(&c))
         }
         Cmd::Report { dir, html } => {
             let r = hail::report::write_report(&dir, html)?;
@@ -346,6 +430,104 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
             Ok(0)
         }
     }
+}
+
+/// Say what a plan holds.
+fn report_plan(w: &hail::plan::Written, out: &std::path::Path) -> u8 {
+    let sets = w
+        .plan
+        .cases
+        .iter()
+        .map(|c| c.fmus.as_str())
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    eprintln!(
+        "plan: {} cases in {} ({sets} FMU set{}{}){}",
+        w.plan.cases.len(),
+        out.join(hail::plan::PLAN_FILE).display(),
+        if sets == 1 { "" } else { "s" },
+        if w.built.is_empty() {
+            ", already built".to_string()
+        } else {
+            format!(", {} built", w.built.len())
+        },
+        if w.completed > 0 {
+            format!(
+                "; {} cases already completed (not run again; delete the folder to rerun them)",
+                w.completed
+            )
+        } else {
+            String::new()
+        }
+    );
+    0
+}
+
+/// `hail sweep --run-case DIR K`.
+fn run_one_case(rc: &[String], quiet: bool) -> anyhow::Result<u8> {
+    let dir = PathBuf::from(&rc[0]);
+    let k: usize = rc[1].parse().map_err(|_| {
+        anyhow::anyhow!(hail::Error::Scenario {
+            origin: "--run-case".into(),
+            field: "K".into(),
+            message: format!("\"{}\" is not a case number (0, 1, ...)", rc[1]),
+        })
+    })?;
+    let plan = hail::plan::Plan::read(&dir)?;
+    let case = plan.case(&dir, k)?.clone();
+    let out = dir.join(&case.dir);
+    match hail::plan::run_case(&dir, &plan, k, !quiet, install_interrupt())
+        .with_context(|| format!("hail sweep --run-case {} {k} ({})", dir.display(), case.name))?
+    {
+        hail::plan::CaseRun::AlreadyCompleted => {
+            eprintln!(
+                "case {k} ({}) already completed: not run again (delete {} to rerun it)",
+                case.name,
+                out.display()
+            );
+            Ok(0)
+        }
+        hail::plan::CaseRun::Ran(report) => finish_run(&report, &out, quiet),
+    }
+}
+
+/// `hail sweep --status DIR [--json]`.
+fn print_status(dir: &std::path::Path, json: bool) -> anyhow::Result<u8> {
+    let plan = hail::plan::Plan::read(dir)?;
+    let states: Vec<_> = plan
+        .cases
+        .iter()
+        .map(|c| (c, hail::plan::case_state(dir, c)))
+        .collect();
+    if json {
+        let cases: Vec<serde_json::Value> = states
+            .iter()
+            .map(|(c, s)| {
+                serde_json::json!({
+                    "index": c.index, "name": c.name, "dir": c.dir,
+                    "state": s.state.text(), "detail": s.detail,
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({ "total": plan.cases.len(), "cases": cases })
+        );
+    } else {
+        for (c, s) in &states {
+            println!(
+                "{:>4} {:<12} {}{}",
+                c.index,
+                s.state.text(),
+                c.name,
+                s.detail
+                    .as_ref()
+                    .map(|d| format!(": {d}"))
+                    .unwrap_or_default()
+            );
+        }
+    }
+    Ok(0)
 }
 
 /// Ctrl-C / SIGTERM stop the run cleanly (src/interrupt.rs); `false` if

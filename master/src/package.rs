@@ -265,3 +265,86 @@ pub fn interface_size(md: &ModelDescription) -> std::result::Result<(usize, usiz
     }
     Ok((x.len / 3, f.len / 4))
 }
+
+/// Build every FMU a scenario's run loads into `fmus` (the `hail run`
+/// build stage): for the pressure bar `sensor.fmu`, `projectile.fmu` and
+/// `system.ssd`; for a user target (`target.kind = "fmu"`) a copy of it as
+/// `target.fmu`, a `projectile.fmu` sized to its interface and
+/// `system.ssd`; for the rigid wall `projectile.fmu` alone. `vtk_dir` is
+/// where the projectile writes its VTK snapshots (when the scenario asks
+/// for them).
+pub fn build_for(
+    scenario: &Scenario,
+    fmus: &Path,
+    version: FmiVersion,
+    vtk_dir: &Path,
+) -> Result<()> {
+    match scenario.file.target.kind.as_str() {
+        "pressure-bar" => {
+            build(fmus, version, Some(scenario), Some(vtk_dir))?;
+        }
+        "fmu" => {
+            let user = scenario.target_fmu.as_ref().ok_or_else(|| {
+                Error::Package("target.kind = \"fmu\" without a resolved target.fmu".into())
+            })?;
+            let (nn, nf, gauge) = user_target_interface(user)?;
+            std::fs::create_dir_all(fmus).map_err(|e| Error::io(fmus, e))?;
+            let dest = fmus.join("target.fmu");
+            std::fs::copy(user, &dest).map_err(|e| Error::io(&dest, e))?;
+            build_projectile(fmus, version, Some(scenario), nn, nf, Some(vtk_dir))?;
+            let sys = ssp::target_system("target", "target.fmu", "projectile.fmu", gauge);
+            write_ssd(fmus, &sys)?;
+        }
+        _ => {
+            // Rigid wall: the projectile alone; interface arrays unused.
+            build_projectile(fmus, version, Some(scenario), 4, 1, Some(vtk_dir))?;
+        }
+    }
+    Ok(())
+}
+
+/// `(Nn, Nf, has a gauge output)` of a user target FMU.
+pub fn user_target_interface(user: &Path) -> Result<(usize, usize, bool)> {
+    let fmu = crate::fmu::Fmu::open(user)?;
+    let (nn, nf) =
+        interface_size(fmu.model_description()).map_err(|m| Error::fmu(user, m))?;
+    let gauge = fmu
+        .model_description()
+        .variable(mapping::vars::GAUGE_FORCE)
+        .is_some();
+    Ok((nn, nf, gauge))
+}
+
+/// The files [`build_for`] can write into an FMU directory.
+pub const FMU_DIR_FILES: &[&str] = &["projectile.fmu", "sensor.fmu", "target.fmu", "system.ssd"];
+
+/// Put the FMUs of `from` (a directory [`build_for`] filled, e.g. a sweep
+/// plan's `DIR/fmus/0/`) into `to` without building them again: each file
+/// is hard-linked (no copy on disk), or copied where the file system
+/// cannot link. Files of `to` that `from` lacks are removed, so `to`
+/// holds exactly the reused set. Each file is linked under a temporary
+/// name and renamed, so a reader sees a whole file or none.
+pub fn link_fmus(from: &Path, to: &Path) -> Result<()> {
+    if !from.join(FMU_DIR_FILES[0]).is_file() {
+        return Err(Error::Package(format!(
+            "{}: no {} to reuse (FMUs not built?)",
+            from.display(),
+            FMU_DIR_FILES[0]
+        )));
+    }
+    std::fs::create_dir_all(to).map_err(|e| Error::io(to, e))?;
+    for name in FMU_DIR_FILES {
+        let (src, dst) = (from.join(name), to.join(name));
+        if !src.is_file() {
+            let _ = std::fs::remove_file(&dst);
+            continue;
+        }
+        let tmp = tmp_name(&dst);
+        let _ = std::fs::remove_file(&tmp);
+        if std::fs::hard_link(&src, &tmp).is_err() {
+            std::fs::copy(&src, &tmp).map_err(|e| Error::io(&tmp, e))?;
+        }
+        std::fs::rename(&tmp, &dst).map_err(|e| Error::io(&dst, e))?;
+    }
+    Ok(())
+}

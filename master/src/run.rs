@@ -68,6 +68,10 @@ pub struct RunOptions {
     pub progress: bool,
     /// FMI version of the FMUs built for the run.
     pub fmi_version: FmiVersion,
+    /// FMUs already built for this scenario (a sweep plan's
+    /// `DIR/fmus/<n>/`, see `sweep`): linked into `out/fmus/`
+    /// ([`package::link_fmus`]) instead of being built again.
+    pub prebuilt_fmus: Option<PathBuf>,
 }
 
 /// Where a failed run stopped.
@@ -313,66 +317,34 @@ pub fn run_with(
         "fmu" => Some("target"),
         _ => None,
     };
+    // Build the FMUs, or reuse those already built (a resumed run's own, a
+    // sweep plan's shared set).
+    match (&opts.prebuilt_fmus, resuming) {
+        (_, true) => {}
+        (Some(dir), false) => package::link_fmus(dir, &fmus)?,
+        (None, false) => package::build_for(scenario, &fmus, opts.fmi_version, &vtk_dir)?,
+    }
     let sys: SystemStructure = match kind {
-        "pressure-bar" => {
-            if !resuming {
-                package::build(&fmus, opts.fmi_version, Some(scenario), Some(&vtk_dir))?;
-            }
-            SystemStructure::read(&fmus.join("system.ssd"))?
-        }
+        "pressure-bar" => SystemStructure::read(&fmus.join("system.ssd"))?,
         "fmu" => {
             let user = scenario
                 .target_fmu
                 .as_ref()
                 .expect("checked by the scenario");
-            let fmu = Fmu::open(user)?;
-            let (nn, nf) = package::interface_size(fmu.model_description())
-                .map_err(|m| Error::fmu(user, m))?;
-            let gauge = fmu
-                .model_description()
-                .variable(vars::GAUGE_FORCE)
-                .is_some();
-            drop(fmu);
-            std::fs::create_dir_all(&fmus).map_err(|e| Error::io(&fmus, e))?;
-            let dest = fmus.join("target.fmu");
-            let sys = ssp::target_system("target", "target.fmu", "projectile.fmu", gauge);
-            if !resuming {
-                std::fs::copy(user, &dest).map_err(|e| Error::io(&dest, e))?;
-                package::build_projectile(
-                    &fmus,
-                    opts.fmi_version,
-                    Some(scenario),
-                    nn,
-                    nf,
-                    Some(&vtk_dir),
-                )?;
-                package::write_ssd(&fmus, &sys)?;
-            }
-            sys
+            let (_, _, gauge) = package::user_target_interface(user)?;
+            ssp::target_system("target", "target.fmu", "projectile.fmu", gauge)
         }
-        _ => {
-            // Rigid wall: the projectile alone; interface arrays unused.
-            if !resuming {
-                package::build_projectile(
-                    &fmus,
-                    opts.fmi_version,
-                    Some(scenario),
-                    4,
-                    1,
-                    Some(&vtk_dir),
-                )?;
-            }
-            SystemStructure {
-                name: "hail".into(),
-                system_name: "rigid-wall".into(),
-                components: vec![ssp::Component {
-                    name: "projectile".into(),
-                    source: "projectile.fmu".into(),
-                    connectors: Vec::new(),
-                }],
-                connections: Vec::new(),
-            }
-        }
+        _ => SystemStructure {
+            // Rigid wall: the projectile alone.
+            name: "hail".into(),
+            system_name: "rigid-wall".into(),
+            components: vec![ssp::Component {
+                name: "projectile".into(),
+                source: "projectile.fmu".into(),
+                connectors: Vec::new(),
+            }],
+            connections: Vec::new(),
+        },
     };
 
     // 2. Open, check the system against the model descriptions, instantiate,

@@ -5,7 +5,9 @@
 //! ```text
 //! STUDY.toml: base = "reference.toml", set = [...], [[parameter]] key, label, low/high
 //!             (or low_factor/high_factor × the base value)
-//!   runs: DIR/base, DIR/<label>-low, DIR/<label>-high        (sweep::run_points)
+//!   DIR/plan.json (plan::write_plan), then the runs DIR/base, DIR/<label>-low,
+//!   DIR/<label>-high (plan::run_local, or `hail sweep --run-case`, hail-dask),
+//!   then plan::collect:
 //!   DIR/sensitivity.csv   parameter, values, peak force, time of peak, impulse,
 //!                         post-peak mean force at low/base/high, % changes
 //!   DIR/tornado.png       % change of the peak contact force
@@ -26,6 +28,8 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 use crate::figures::Csv;
 use crate::plot::{self, Series};
+use crate::fmu::FmiVersion;
+use crate::plan::{self, Finished, LocalOptions, PlanKind, PlannedPoint, StudyParameter, Written};
 use crate::scenario::{find_file, Override, Scenario};
 use crate::sweep::{self, BatchOptions, Outcome, Point};
 
@@ -322,6 +326,15 @@ peak_gauge_low_N,peak_gauge_base_N,peak_gauge_high_N,gauge_change_low_pct,gauge_
     std::fs::write(path, t).map_err(|e| Error::io(path, e))
 }
 
+/// What [`write_outputs`] wrote.
+#[derive(Debug, Clone)]
+pub struct StudyOutputs {
+    pub rows: Vec<Sensitivity>,
+    pub table: PathBuf,
+    pub plots: Vec<PathBuf>,
+    pub notes: Vec<String>,
+}
+
 /// What [`run_study`] did.
 #[derive(Debug, Clone)]
 pub struct StudyReport {
@@ -330,7 +343,10 @@ pub struct StudyReport {
     pub table: PathBuf,
     pub plots: Vec<PathBuf>,
     pub notes: Vec<String>,
+    /// Runs not completed.
     pub failed: usize,
+    /// Runs that had completed before (an identical plan in `out`) and were not run again.
+    pub already_completed: usize,
 }
 
 fn tornado_label(p: &Resolved) -> String {
@@ -342,16 +358,76 @@ fn tornado_label(p: &Resolved) -> String {
     )
 }
 
-/// Run a study into `out`.
+/// Write the plan of a study into `out` (`out/plan.json`, FMUs in
+/// `out/fmus/`); nothing is run.
+pub fn plan_study(study: &Study, fmi_version: FmiVersion, out: &Path) -> Result<Written> {
+    let points: Vec<PlannedPoint> = study
+        .points(out)
+        .into_iter()
+        .map(|p| PlannedPoint {
+            name: p.name,
+            values: p.values,
+        })
+        .collect();
+    let keys: Vec<String> = study.parameters.iter().map(|p| p.key.clone()).collect();
+    let parameters = study
+        .parameters
+        .iter()
+        .map(|p| StudyParameter {
+            key: p.key.clone(),
+            label: p.label.clone(),
+            low: p.low,
+            base: p.base,
+            high: p.high,
+        })
+        .collect();
+    plan::write_plan(
+        PlanKind::Study,
+        &study.base,
+        &study.set,
+        &keys,
+        parameters,
+        &points,
+        fmi_version,
+        out,
+    )
+}
+
+/// Run a study into `out`: the plan ([`plan_study`]), every run not yet
+/// completed on this machine ([`plan::run_local`]), then the table and
+/// the plots ([`plan::collect`], [`write_outputs`]).
 pub fn run_study(
     study: &Study,
     out: &Path,
     opts: &BatchOptions,
-    done: &(dyn Fn(usize, usize, &Outcome) + Sync),
+    done: &(dyn Fn(&Finished) + Sync),
 ) -> Result<StudyReport> {
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let runs = sweep::run_points(&study.base, &study.set, study.points(out), opts, done);
-    let rows = sensitivities(study, &runs);
+    let w = plan_study(study, opts.fmi_version, out)?;
+    plan::run_local(
+        out,
+        &LocalOptions {
+            jobs: opts.jobs,
+            threads: opts.threads,
+        },
+        done,
+    )?;
+    let c = plan::collect(out)?;
+    Ok(StudyReport {
+        failed: c.missing.len(),
+        runs: c.rows,
+        rows: c.sensitivities,
+        table: c.table,
+        plots: c.plots,
+        notes: c.notes,
+        already_completed: w.completed,
+    })
+}
+
+/// `out/sensitivity.csv`, the tornado plots and `out/forces.png` from the
+/// runs (`runs[0]` the base, then low/high per parameter, as
+/// [`Study::points`] orders them; runs not completed give NaN cells).
+pub fn write_outputs(study: &Study, out: &Path, runs: &[Outcome]) -> Result<StudyOutputs> {
+    let rows = sensitivities(study, runs);
     let table = out.join("sensitivity.csv");
     write_sensitivity(&table, &rows)?;
     let mut notes = Vec::new();
@@ -437,17 +513,11 @@ pub fn run_study(
             &series,
         ),
     );
-    let failed = runs.iter().filter(|o| o.status != "completed").count();
-    if failed > 0 {
-        notes.push(format!("{failed} of {} runs failed", runs.len()));
-    }
-    Ok(StudyReport {
-        runs,
+    Ok(StudyOutputs {
         rows,
         table,
         plots,
         notes,
-        failed,
     })
 }
 

@@ -3,26 +3,28 @@
 //!
 //! ```text
 //! --vary a=1,2 --vary b=x,y ──> (a=1,b=x) (a=1,b=y) (a=2,b=x) (a=2,b=y)   (first key slowest)
-//!      each point: Scenario::load(SCENARIO, --set ... + a=.., b=..) ──> run::run into
-//!                  DIR/<k>-<a=..,b=..>/   (jobs points at a time, threads each)
+//!      ──> DIR/plan.json (plan::write_plan: every case's scenario and --set, FMUs built once)
+//!      ──> each case: DIR/<k>-<a=..,b=..>/ by plan::run_case (jobs at a time, or
+//!          elsewhere: `hail sweep --run-case DIR K`, hail-dask)
+//!      ──> plan::collect:
 //! DIR/sweep.csv            one row per point: varied values, status, summary fields
 //! DIR/<quantity>_vs_<key>.png   peak contact force, time of peak, impulse against
 //!                          each numeric key (one series per value of the other keys)
 //! ```
 //!
 //! A point that fails (input error, failed run, panic) gets `status`
-//! `failed` and its error in the row; the others still run.
-//! [`run_points`] is the batch runner `hail study` uses too.
+//! `failed` and its error in the row; the others still run. A point not
+//! run, killed or unreadable gets its state (`not-run`, `incomplete`,
+//! `corrupt`) and why.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use crate::error::{Error, Result};
 use crate::fmu::FmiVersion;
+use crate::plan::{self, Finished, LocalOptions, PlanKind, PlannedPoint, Written};
 use crate::plot::{self, Series};
-use crate::run::{self, RunOptions, Summary};
-use crate::scenario::{Override, Scenario};
+use crate::run::Summary;
+use crate::scenario::Override;
 
 /// One `--vary key=v1,v2,...`.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,7 +129,7 @@ pub struct Outcome {
     pub error: Option<String>,
 }
 
-/// Options of a batch.
+/// Options of a batch run on this machine.
 #[derive(Debug, Clone)]
 pub struct BatchOptions {
     /// Points run at the same time.
@@ -136,135 +138,6 @@ pub struct BatchOptions {
     /// jobs > 1, else the scenario's own setting).
     pub threads: Option<usize>,
     pub fmi_version: FmiVersion,
-}
-
-fn cores() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1)
-}
-
-/// Load the scenario of a point: the common overrides, then the point's.
-fn point_scenario(
-    scenario: &Path,
-    common: &[Override],
-    p: &Point,
-    threads: Option<usize>,
-) -> Result<Scenario> {
-    let mut o = common.to_vec();
-    for (k, v) in &p.values {
-        o.push(Override::parse(&format!("{k}={v}")).map_err(|e| match e {
-            Error::Scenario { field, message, .. } => Error::Scenario {
-                origin: format!("--vary {k}"),
-                field,
-                message,
-            },
-            e => e,
-        })?);
-    }
-    if let Some(n) = threads {
-        if !o.iter().any(|x| x.path == "run.threads") {
-            o.push(Override {
-                path: "run.threads".into(),
-                value: toml::Value::Integer(n as i64),
-            });
-        }
-    }
-    Scenario::load(scenario, &o)
-}
-
-/// Run every point (at most `jobs` at a time), calling `done` as each
-/// finishes. Never fails as a whole: each point's error is in its outcome.
-pub fn run_points(
-    scenario: &Path,
-    common: &[Override],
-    points: Vec<Point>,
-    opts: &BatchOptions,
-    done: &(dyn Fn(usize, usize, &Outcome) + Sync),
-) -> Vec<Outcome> {
-    let jobs = opts.jobs.max(1).min(points.len().max(1));
-    let threads = opts
-        .threads
-        .or_else(|| (jobs > 1).then(|| (cores() / jobs).max(1)));
-    if let Some(t) = threads {
-        // Set once here, before the workers start (each run's `run.threads`
-        // then finds it set and leaves the environment alone).
-        std::env::set_var("RAYON_NUM_THREADS", t.to_string());
-    }
-    let n = points.len();
-    let next = AtomicUsize::new(0);
-    let finished = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Outcome>>> = Mutex::new(vec![None; n]);
-    let run_one = |p: &Point| -> Outcome {
-        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            let sc = point_scenario(scenario, common, p, threads)?;
-            run::run(
-                &sc,
-                &RunOptions {
-                    out: p.dir.clone(),
-                    progress: false,
-                    fmi_version: opts.fmi_version,
-                },
-            )
-        }));
-        match r {
-            Ok(Ok(rep)) => Outcome {
-                point: p.clone(),
-                status: rep.summary.status.clone(),
-                error: rep.summary.error.clone(),
-                summary: Some(rep.summary),
-            },
-            Ok(Err(e)) => Outcome {
-                point: p.clone(),
-                status: "failed".into(),
-                summary: None,
-                error: Some(e.to_string()),
-            },
-            Err(panic) => Outcome {
-                point: p.clone(),
-                status: "failed".into(),
-                summary: None,
-                error: Some(format!(
-                    "panicked: {}",
-                    panic
-                        .downcast_ref::<String>()
-                        .map(String::as_str)
-                        .or_else(|| panic.downcast_ref::<&str>().copied())
-                        .unwrap_or("?")
-                )),
-            },
-        }
-    };
-    std::thread::scope(|s| {
-        for _ in 0..jobs {
-            s.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::SeqCst);
-                if k >= n {
-                    break;
-                }
-                let o = run_one(&points[k]);
-                let m = finished.fetch_add(1, Ordering::SeqCst) + 1;
-                done(m, n, &o);
-                if let Ok(mut r) = results.lock() {
-                    r[k] = Some(o);
-                }
-            });
-        }
-    });
-    results
-        .into_inner()
-        .unwrap_or_default()
-        .into_iter()
-        .zip(points)
-        .map(|(o, p)| {
-            o.unwrap_or(Outcome {
-                point: p,
-                status: "failed".into(),
-                summary: None,
-                error: Some("not run".into()),
-            })
-        })
-        .collect()
 }
 
 /// The summary fields of a sweep row, in order.
@@ -493,27 +366,24 @@ pub fn trend_plots(
     Ok((written, skipped))
 }
 
-/// What [`sweep`] did.
-#[derive(Debug, Clone)]
-pub struct SweepReport {
-    pub rows: Vec<Outcome>,
-    pub table: PathBuf,
-    pub plots: Vec<PathBuf>,
-    /// Notes (plots skipped, plot errors).
-    pub notes: Vec<String>,
-    pub failed: usize,
+/// Write `dir/sweep.csv` and the trend plots of `rows`: the table, the
+/// plots, notes (plots skipped or failed).
+pub fn write_outputs(
+    dir: &Path,
+    keys: &[String],
+    rows: &[Outcome],
+) -> Result<(PathBuf, Vec<PathBuf>, Vec<String>)> {
+    let table = dir.join("sweep.csv");
+    write_table(&table, keys, rows)?;
+    let (plots, notes) = match trend_plots(dir, keys, rows) {
+        Ok(x) => x,
+        Err(e) => (Vec::new(), vec![format!("plots: {e}")]),
+    };
+    Ok((table, plots, notes))
 }
 
-/// Run a sweep: every combination into `out/<k>-<values>/`, then
-/// `out/sweep.csv` and the trend plots.
-pub fn sweep(
-    scenario: &Path,
-    common: &[Override],
-    varies: &[Vary],
-    out: &Path,
-    opts: &BatchOptions,
-    done: &(dyn Fn(usize, usize, &Outcome) + Sync),
-) -> Result<SweepReport> {
+/// The points of a sweep: every combination, named `<k>-<values>`.
+pub fn planned_points(varies: &[Vary]) -> Result<Vec<PlannedPoint>> {
     if varies.is_empty() {
         return Err(Error::Scenario {
             origin: "hail sweep".into(),
@@ -522,45 +392,82 @@ pub fn sweep(
         });
     }
     let combos = combinations(varies)?;
-    // Check every point's scenario before running any.
     let width = (combos.len().saturating_sub(1)).to_string().len().max(2);
-    let points: Vec<Point> = combos
+    Ok(combos
         .into_iter()
         .enumerate()
-        .map(|(k, c)| {
-            let name = point_dir_name(k, &c, width);
-            Point {
-                dir: out.join(&name),
-                name,
-                values: c,
-            }
+        .map(|(k, c)| PlannedPoint {
+            name: point_dir_name(k, &c, width),
+            values: c,
         })
-        .collect();
-    for p in &points {
-        point_scenario(scenario, common, p, None)?;
-    }
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let rows = run_points(scenario, common, points, opts, done);
+        .collect())
+}
+
+/// Write the plan of a sweep into `out` (`out/plan.json`, FMUs in
+/// `out/fmus/`); nothing is run. Every point's scenario is checked first.
+pub fn plan_sweep(
+    scenario: &Path,
+    common: &[Override],
+    varies: &[Vary],
+    fmi_version: FmiVersion,
+    out: &Path,
+) -> Result<Written> {
+    let points = planned_points(varies)?;
     let keys: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
-    let table = out.join("sweep.csv");
-    write_table(&table, &keys, &rows)?;
-    let (plots, mut notes) = match trend_plots(out, &keys, &rows) {
-        Ok(x) => x,
-        Err(e) => (Vec::new(), vec![format!("plots: {e}")]),
-    };
-    let failed = rows.iter().filter(|o| o.status != "completed").count();
-    if failed > 0 {
-        notes.push(format!(
-            "{failed} of {} points failed (see sweep.csv)",
-            rows.len()
-        ));
-    }
+    plan::write_plan(
+        PlanKind::Sweep,
+        scenario,
+        common,
+        &keys,
+        Vec::new(),
+        &points,
+        fmi_version,
+        out,
+    )
+}
+
+/// What [`sweep`] did.
+#[derive(Debug, Clone)]
+pub struct SweepReport {
+    pub rows: Vec<Outcome>,
+    pub table: PathBuf,
+    pub plots: Vec<PathBuf>,
+    /// Notes (plots skipped, plot errors, points not completed).
+    pub notes: Vec<String>,
+    /// Points not completed.
+    pub failed: usize,
+    /// Points that had completed before (an identical plan in `out`) and were not run again.
+    pub already_completed: usize,
+}
+
+/// Run a sweep: the plan ([`plan_sweep`]), every point not yet completed
+/// on this machine ([`plan::run_local`]), then `out/sweep.csv` and the
+/// trend plots ([`plan::collect`]).
+pub fn sweep(
+    scenario: &Path,
+    common: &[Override],
+    varies: &[Vary],
+    out: &Path,
+    opts: &BatchOptions,
+    done: &(dyn Fn(&Finished) + Sync),
+) -> Result<SweepReport> {
+    let w = plan_sweep(scenario, common, varies, opts.fmi_version, out)?;
+    plan::run_local(
+        out,
+        &LocalOptions {
+            jobs: opts.jobs,
+            threads: opts.threads,
+        },
+        done,
+    )?;
+    let c = plan::collect(out)?;
     Ok(SweepReport {
-        rows,
-        table,
-        plots,
-        notes,
-        failed,
+        failed: c.missing.len(),
+        rows: c.rows,
+        table: c.table,
+        plots: c.plots,
+        notes: c.notes,
+        already_completed: w.completed,
     })
 }
 
