@@ -698,12 +698,22 @@ pub struct Progress {
     pub elapsed_s: f64,
     /// Estimated seconds to the end (None until a case has finished).
     pub eta_s: Option<f64>,
-    /// `true` once nothing is running or pending any more.
+    /// `true` once nothing is running or pending any more (for collect:
+    /// every case completed).
     pub finished: bool,
     /// Names of the cases running now.
     pub running_cases: Vec<String>,
-    /// Names of the cases that failed (or, for collect, are not completed), with why.
-    pub failed_cases: Vec<(String, String)>,
+    /// The cases that failed (for collect: every case not completed), with why.
+    pub failed_cases: Vec<FailedCase>,
+}
+
+/// A case of [`Progress::failed_cases`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedCase {
+    pub name: String,
+    /// Its [`State`] text (`failed`, `incomplete`, `corrupt`, `not-run`, ...).
+    pub state: String,
+    pub detail: String,
 }
 
 impl Progress {
@@ -852,11 +862,15 @@ pub fn collect(dir: &Path) -> Result<Collected> {
         pending,
         elapsed_s: 0.0,
         eta_s: None,
-        finished: true,
+        finished: missing.is_empty(),
         running_cases: Vec::new(),
         failed_cases: missing
             .iter()
-            .map(|(n, s, d)| (n.clone(), format!("{}: {d}", s.text())))
+            .map(|(n, s, d)| FailedCase {
+                name: n.clone(),
+                state: s.text().into(),
+                detail: d.clone(),
+            })
             .collect(),
     }
     .write(dir)?;
@@ -919,7 +933,7 @@ pub fn run_local(dir: &Path, opts: &LocalOptions, done: &(dyn Fn(&Finished) + Sy
     let start = Instant::now();
     struct Book {
         completed: usize,
-        failed: Vec<(String, String)>,
+        failed: Vec<FailedCase>,
         running: Vec<String>,
         finished_here: usize,
     }
@@ -988,10 +1002,11 @@ pub fn run_local(dir: &Path, opts: &LocalOptions, done: &(dyn Fn(&Finished) + Sy
                         if st.state == State::Completed {
                             b.completed += 1;
                         } else {
-                            b.failed.push((
-                                c.name.clone(),
-                                format!("{}: {}", o.status, o.error.clone().unwrap_or_default()),
-                            ));
+                            b.failed.push(FailedCase {
+                                name: c.name.clone(),
+                                state: o.status.clone(),
+                                detail: o.error.clone().unwrap_or_default(),
+                            });
                         }
                         let p = snapshot(&b);
                         let _ = p.write(dir);
