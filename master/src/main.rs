@@ -120,7 +120,7 @@ enum Cmd {
         #[arg(long, value_name = "DIR")]
         collect: Option<PathBuf>,
         /// Print the state of every case of the plan in DIR (completed, failed, interrupted,
-        /// incomplete, corrupt, not-run).
+        /// running, incomplete, corrupt, not-run).
         #[arg(long, value_name = "DIR")]
         status: Option<PathBuf>,
         /// With --status: print JSON.
@@ -497,7 +497,7 @@ fn print_status(dir: &std::path::Path, json: bool) -> anyhow::Result<u8> {
     let states: Vec<_> = plan
         .cases
         .iter()
-        .map(|c| (c, hail::plan::case_state(dir, c)))
+        .map(|c| (c, hail::plan::case_state_now(dir, c)))
         .collect();
     if json {
         let cases: Vec<serde_json::Value> = states

@@ -458,7 +458,10 @@ pub enum State {
     Failed,
     /// Stopped by SIGINT/SIGTERM with a checkpoint: `--run-case` resumes it.
     Interrupted,
-    /// The folder exists but has no summary.json: still running, or killed.
+    /// A process runs it now (holds its lock; see [`case_state_now`]).
+    Running,
+    /// The folder exists but has no summary.json and no process runs it:
+    /// stopped during its run (killed).
     Incomplete,
     /// summary.json unreadable, or it says completed but outputs are missing.
     Corrupt,
@@ -472,6 +475,7 @@ impl State {
             State::Completed => "completed",
             State::Failed => "failed",
             State::Interrupted => "interrupted",
+            State::Running => "running",
             State::Incomplete => "incomplete",
             State::Corrupt => "corrupt",
             State::NotRun => "not-run",
@@ -507,7 +511,7 @@ pub fn case_state(dir: &Path, c: &Case) -> CaseState {
             }
             return st(
                 State::Incomplete,
-                "no summary.json: still running, or stopped during its run (killed?)".into(),
+                "no summary.json: stopped during its run (killed?), or still running".into(),
             );
         }
     };
@@ -554,6 +558,38 @@ pub fn case_state(dir: &Path, c: &Case) -> CaseState {
     }
 }
 
+/// `true` when a process runs case `c` now (it holds the case's lock).
+pub fn is_running(dir: &Path, c: &Case) -> bool {
+    use std::os::unix::io::AsRawFd;
+    let Ok(f) = File::open(dir.join(&c.dir).join(CASE_LOCK_FILE)) else {
+        return false;
+    };
+    // SAFETY: flock on a file descriptor owned here; a shared lock taken
+    // is released at once (and with the descriptor).
+    unsafe {
+        if libc::flock(f.as_raw_fd(), libc::LOCK_SH | libc::LOCK_NB) == 0 {
+            libc::flock(f.as_raw_fd(), libc::LOCK_UN);
+            false
+        } else {
+            true
+        }
+    }
+}
+
+/// [`case_state`], with [`State::Running`] for a case not completed whose
+/// lock a process holds now.
+pub fn case_state_now(dir: &Path, c: &Case) -> CaseState {
+    let st = case_state(dir, c);
+    if st.state != State::Completed && is_running(dir, c) {
+        return CaseState {
+            state: State::Running,
+            detail: Some("running now (a process holds its run.lock)".into()),
+            summary: None,
+        };
+    }
+    st
+}
+
 /// What [`run_case`] did.
 #[derive(Debug)]
 pub enum CaseRun {
@@ -573,8 +609,16 @@ impl Lock {
         use std::os::unix::io::AsRawFd;
         let f = File::create(path).map_err(|e| Error::io(path, e))?;
         // SAFETY: flock on a file descriptor this function owns.
-        let r = unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
-        if r != 0 {
+        let try_lock = || unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } == 0;
+        // A few short tries first: `is_running` probes hold the lock for
+        // microseconds.
+        let got = (0..5).any(|i| {
+            if i > 0 {
+                std::thread::sleep(std::time::Duration::from_millis(40));
+            }
+            try_lock()
+        });
+        if !got {
             waiting();
             // SAFETY: as above; blocks until the other holder releases it.
             let r = unsafe { libc::flock(f.as_raw_fd(), libc::LOCK_EX) };
@@ -757,9 +801,9 @@ pub fn eta(elapsed_s: f64, finished_here: usize, left: usize) -> Option<f64> {
     (finished_here > 0).then(|| elapsed_s / finished_here as f64 * left as f64)
 }
 
-/// The outcome of a case as a sweep row (from its folder).
+/// The outcome of a case as a sweep row (from its folder, now).
 pub fn outcome(dir: &Path, c: &Case) -> (Outcome, CaseState) {
-    let st = case_state(dir, c);
+    let st = case_state_now(dir, c);
     let point = Point {
         name: c.name.clone(),
         dir: dir.join(&c.dir),
