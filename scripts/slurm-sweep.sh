@@ -36,16 +36,19 @@ done
 T=$(mktemp -d /tmp/hail-slurm.XXXXXX)
 chmod 755 "$T"
 host=$(hostname -s)
-pids=()
 cleanup() {
     set +e
     [ -n "${SLURM_CONF:-}" ] && scontrol shutdown >/dev/null 2>&1
-    sleep 1
-    for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done
+    # Then each daemon this script started, by its pid: wait for it to
+    # exit (SIGTERM after 10 s).
     for f in "$T/slurmctld.pid" "$T/slurmd.pid" "$T/munged.pid"; do
-        [ -s "$f" ] && kill "$(cat "$f")" 2>/dev/null
+        [ -s "$f" ] || continue
+        p=$(cat "$f")
+        [ "$f" = "$T/munged.pid" ] && kill "$p" 2>/dev/null
+        for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.2; done
+        kill "$p" 2>/dev/null
     done
-    if [ "${KEEP:-0}" = 1 ]; then echo "kept $T"; else rm -rf "$T"; fi
+    if [ "${KEEP:-0}" = 1 ]; then echo "kept $T"; else rm -rf "$T" || { sleep 2; rm -rf "$T"; }; fi
 }
 trap cleanup EXIT
 

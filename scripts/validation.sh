@@ -49,6 +49,9 @@ step() {
         ;;
     esac
     rm -f "$OUT/$name.cmd" "$OUT/$name.rc"
+    # A sweep/study folder keeps its plan and completed cases (they are not
+    # run again, and another plan there is refused): a step redone starts clean.
+    rm -rf "${OUT:?}/$name"
     echo "hail $*" >"$OUT/$name.cmd"
     echo "== $name: hail $*"
     local t0=$SECONDS
