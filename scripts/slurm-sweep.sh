@@ -124,7 +124,7 @@ cluster = SLURMCluster(
     scheduler_options={"host": "127.0.0.1"}, worker_extra_args=["--host", "127.0.0.1"],
     log_directory=f"{tmp}/dask-logs", python=sys.executable,
 )
-print(cluster.job_script().strip().splitlines()[:12], file=sys.stderr)
+print("job script of each worker:\n    " + "\n    ".join(cluster.job_script().strip().splitlines()), file=sys.stderr)
 cluster.scale(jobs=2)
 with Client(cluster) as client:
     client.wait_for_workers(1, timeout=120)
