@@ -51,8 +51,10 @@
 //!   the mass-flow reference curve.
 //! - [`plot`]: PNG line charts, tornado charts and maps (plotters).
 //! - [`report`]: `hail report DIR` (`report.md`, `report.html`).
-//! - [`sweep`]: `hail sweep` (cartesian product of `--vary` values, run
-//!   in parallel, `sweep.csv` and trend plots); the batch runner.
+//! - [`sweep`]: `hail sweep` (cartesian product of `--vary` values,
+//!   `sweep.csv` and trend plots).
+//! - [`plan`]: a sweep or study as a plan (`DIR/plan.json`, FMUs built
+//!   once), `--run-case`, `--collect`, the local runner, `progress.json`.
 //! - [`checkpoint`]: `hail run --checkpoint-every`, Ctrl-C, and what
 //!   `hail resume` ([`run::resume`]) continues from (`DIR/checkpoint/`:
 //!   unit states, observers, resolved scenario).
@@ -69,6 +71,7 @@ pub mod interrupt;
 pub mod mapping;
 pub mod memory;
 pub mod package;
+pub mod plan;
 pub mod plot;
 pub mod pressure;
 pub mod report;

@@ -99,7 +99,15 @@ fn reused_fmus_give_the_outputs_of_built_ones() {
         let r = run::run(&scenario(file, &[]), &reuse).unwrap();
         assert_eq!(r.summary.status, "completed");
         same_csv(&a, &b);
-        assert!(!b.join("fmus").exists(), "nothing is built");
+        // nothing is built: the case's FMUs are links of the reused ones
+        for f in ["projectile.fmu", "system.ssd"] {
+            let (fa, fb) = (a.join("fmus").join(f), b.join("fmus").join(f));
+            if fa.exists() {
+                use std::os::unix::fs::MetadataExt;
+                let ino = |p: &Path| std::fs::metadata(p).unwrap().ino();
+                assert_eq!(ino(&fa), ino(&fb), "{f} was built again");
+            }
+        }
         // A parameter (set at instantiation) may differ from the case the
         // FMUs were built for: the same as FMUs built for it.
         let fast = ["projectile.velocity_mps=90"];

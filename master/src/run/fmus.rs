@@ -10,7 +10,7 @@ use super::plan::Case;
 use super::RunOptions;
 use crate::error::{Error, Result};
 use crate::fmu::Fmu;
-use crate::mapping::{self, vars};
+use crate::mapping;
 use crate::package;
 use crate::scenario::Scenario;
 use crate::ssp::{self, SystemStructure};
@@ -26,43 +26,29 @@ pub(super) struct Fmus {
 
 /// Build (or reuse) and open the FMUs of the case.
 pub(super) fn build_or_reuse(case: &Case, scenario: &Scenario, opts: &RunOptions) -> Result<Fmus> {
-    let (dir, build) = match &opts.fmus_from {
-        Some(d) => (d.clone(), false),
-        // A resumed run loads the FMUs of the interrupted one.
-        None => (case.out.join("fmus"), !case.resuming),
-    };
+    // The case folder holds the FMUs it ran, built or reused, so it stays
+    // self-contained (report, resume); a resumed run loads the FMUs of the
+    // interrupted one.
+    let dir = case.out.join("fmus");
+    let build = opts.fmus_from.is_none() && !case.resuming;
+    if let (Some(from), false) = (&opts.fmus_from, case.resuming) {
+        package::link_fmus(from, &dir)?;
+    }
     // The projectile writes its VTK snapshots here (baked into its config).
     let vtk_dir = std::fs::canonicalize(&case.out)
         .unwrap_or_else(|_| case.out.clone())
         .join("vtk");
+    if build {
+        package::build_for(scenario, &dir, opts.fmi_version, &vtk_dir)?;
+    }
     let (system, target) = match scenario.file.target.kind.as_str() {
-        "pressure-bar" => {
-            if build {
-                package::build(&dir, opts.fmi_version, Some(scenario), Some(&vtk_dir))?;
-            }
-            (
-                SystemStructure::read(&dir.join("system.ssd"))?,
-                Some("sensor"),
-            )
-        }
-        "fmu" => (
-            user_target(&dir, build, scenario, opts, &vtk_dir)?,
-            Some("target"),
+        "pressure-bar" => (
+            SystemStructure::read(&dir.join("system.ssd"))?,
+            Some("sensor"),
         ),
-        _ => {
-            // Rigid wall: the projectile alone; interface arrays unused.
-            if build {
-                package::build_projectile(
-                    &dir,
-                    opts.fmi_version,
-                    Some(scenario),
-                    4,
-                    1,
-                    Some(&vtk_dir),
-                )?;
-            }
-            (rigid_wall_system(), None)
-        }
+        "fmu" => (user_target(&dir, scenario, opts)?, Some("target")),
+        // Rigid wall: the projectile alone; interface arrays unused.
+        _ => (rigid_wall_system(), None),
     };
     let mut opened = Vec::new();
     for c in &system.components {
@@ -78,35 +64,17 @@ pub(super) fn build_or_reuse(case: &Case, scenario: &Scenario, opts: &RunOptions
     })
 }
 
-/// `target.kind = "fmu"`: the user's target FMU (copied into `dir`) and a
-/// projectile built for its interface size.
-fn user_target(
-    dir: &Path,
-    build: bool,
-    scenario: &Scenario,
-    opts: &RunOptions,
-    vtk_dir: &Path,
-) -> Result<SystemStructure> {
+/// `target.kind = "fmu"`: the system of the user's target (copied into
+/// `dir` by [`package::build_for`]) and the projectile; reused FMUs must
+/// hold the scenario's own target.
+fn user_target(dir: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<SystemStructure> {
     let user = scenario
         .target_fmu
         .as_ref()
         .expect("checked by the scenario");
-    let fmu = Fmu::open(user)?;
-    let (nn, nf) =
-        package::interface_size(fmu.model_description()).map_err(|m| Error::fmu(user, m))?;
-    let gauge = fmu
-        .model_description()
-        .variable(vars::GAUGE_FORCE)
-        .is_some();
-    drop(fmu);
-    let sys = ssp::target_system("target", "target.fmu", "projectile.fmu", gauge);
+    let (_, _, gauge) = package::user_target_interface(user)?;
     let dest = dir.join("target.fmu");
-    if build {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        std::fs::copy(user, &dest).map_err(|e| Error::io(&dest, e))?;
-        package::build_projectile(dir, opts.fmi_version, Some(scenario), nn, nf, Some(vtk_dir))?;
-        package::write_ssd(dir, &sys)?;
-    } else if opts.fmus_from.is_some() {
+    if opts.fmus_from.is_some() {
         let same = std::fs::read(user).ok().zip(std::fs::read(&dest).ok());
         if !same.is_some_and(|(a, b)| a == b) {
             return Err(Error::fmu(
@@ -118,7 +86,7 @@ fn user_target(
             ));
         }
     }
-    Ok(sys)
+    Ok(ssp::target_system("target", "target.fmu", "projectile.fmu", gauge))
 }
 
 fn rigid_wall_system() -> SystemStructure {

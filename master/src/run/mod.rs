@@ -27,10 +27,12 @@
 //!
 //! # Reusing built FMUs
 //!
-//! [`RunOptions::fmus_from`] `= Some(DIR)` skips packaging: the run loads
+//! [`RunOptions::fmus_from`] `= Some(DIR)` skips packaging: the run puts
 //! `DIR/projectile.fmu`, `DIR/sensor.fmu` (pressure bar) or `DIR/target.fmu`
 //! (`target.kind = "fmu"`) and `DIR/system.ssd` (not for the rigid wall)
-//! as they are, and writes nothing into `DIR`. This is how a sweep builds
+//! into its own `fmus/` as hard links ([`crate::package::link_fmus`]; a copy
+//! where the file system cannot link), loads them from there, and writes
+//! nothing into `DIR`. This is how a sweep builds
 //! its FMUs once per plan (`hail fmu build --scenario S --out DIR`, or the
 //! `fmus/` folder of a first run). An FMU carries the structural
 //! configuration it was built for (`resources/config.toml`: ice model, bar
