@@ -805,7 +805,7 @@ impl Scenario {
             .map_err(|m| err("run.end_time_s", m))?;
         let used = clock.time(n);
         self.notes.push(format!(
-            "run.end_time_s = {} s is not a whole number of base steps of {} s: rounded up to {used} s ({n} steps)",
+            "run.end_time_s = {:e} s is not a whole number of base steps of {:e} s: rounded up to {used:e} s ({n} steps)",
             r.end_time_s, clock.base_step_s
         ));
         r.end_time_s = used;

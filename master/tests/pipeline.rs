@@ -145,7 +145,14 @@ fn fmus_built_for_another_case_are_refused() {
         "{e}"
     );
     // The bar's section mesh into sensor.fmu.
-    let e = refused(&["target.section_divisions.core=2"], FmiVersion::V2, &fmus);
+    let e = refused(
+        &[
+            "target.section_divisions.core=2",
+            "target.section_divisions.radial=2",
+        ],
+        FmiVersion::V2,
+        &fmus,
+    );
     assert!(
         e.contains("sensor.fmu") && e.contains("section_divisions"),
         "{e}"
@@ -153,7 +160,13 @@ fn fmus_built_for_another_case_are_refused() {
     let e = refused(&[], FmiVersion::V3, &fmus);
     assert!(e.contains("is an FMI 2.0 FMU, the run is FMI 3.0"), "{e}");
     let e = refused(&[], FmiVersion::V2, &a.join("no-such-dir"));
-    assert!(e.contains("not found"), "{e}");
+    assert!(
+        e.contains("no-such-dir: is not a directory of built FMUs"),
+        "{e}"
+    );
+    // A directory without the system's FMUs.
+    let e = refused(&[], FmiVersion::V2, &a);
+    assert!(e.contains("system.ssd"), "{e}");
     let _ = std::fs::remove_dir_all(&a);
 }
 

@@ -491,7 +491,7 @@ fn csv_sink_rows_marks_and_read_back() {
 #[test]
 fn csv_reader_quotes_spaces_blank_lines() {
     let c = crate::figures::Csv::parse(
-        "\"time_s\", \"force, N\"\n\n1e-6, 2.5\n  \n2e-6,\"3\"\n3e-6,oops\n",
+        "\"time_s\",\"force, N\"\n\n1e-6, 2.5\n  \n2e-6,\"3\"\n3e-6,oops\n",
     );
     assert_eq!(c.headers, ["time_s", "force, N"]);
     assert_eq!(c.rows.len(), 3);

@@ -27,6 +27,13 @@ pub(super) struct Fmus {
 /// Build (or reuse) and open the FMUs of the case.
 pub(super) fn build_or_reuse(case: &Case, scenario: &Scenario, opts: &RunOptions) -> Result<Fmus> {
     let (dir, build) = match &opts.fmus_from {
+        Some(d) if !d.is_dir() => {
+            return Err(Error::Scenario {
+                origin: "--fmus-from".into(),
+                field: d.display().to_string(),
+                message: "is not a directory of built FMUs (projectile.fmu, sensor.fmu or target.fmu, system.ssd)".into(),
+            })
+        }
         Some(d) => (d.clone(), false),
         // A resumed run loads the FMUs of the interrupted one.
         None => (case.out.join("fmus"), !case.resuming),
