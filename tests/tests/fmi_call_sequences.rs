@@ -456,6 +456,12 @@ fn fmu_defs() -> [(
     ]
 }
 
+fn write_atomically(path: &Path, text: &str) {
+    let tmp = path.with_extension(format!("tmp{:?}", std::thread::current().id()));
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
 fn lib_path(name: &str) -> PathBuf {
     lib_dir().join(format!("lib{name}_fmu.so"))
 }
@@ -492,8 +498,11 @@ fn load_fmu(
     let bad_res = base.join("bad-resources");
     std::fs::create_dir_all(&res).unwrap();
     std::fs::create_dir_all(&bad_res).unwrap();
-    std::fs::write(res.join("config.toml"), "").unwrap();
-    std::fs::write(bad_res.join("config.toml"), "this is = = not toml [").unwrap();
+    // Every test of this binary loads the FMUs (in parallel threads):
+    // write by rename, so an instantiate running meanwhile never reads a
+    // truncated (empty, hence valid) config.toml.
+    write_atomically(&res.join("config.toml"), "");
+    write_atomically(&bad_res.join("config.toml"), "this is = = not toml [");
     for md in [&md2, &md3] {
         for (n, _) in &cheap {
             assert!(
