@@ -187,6 +187,12 @@ pub fn exit_code(report: &RunReport) -> i32 {
 
 /// An FMI error before the first step is an input error.
 fn input(e: Error) -> Error {
+    before_stepping(e, true)
+}
+
+/// An FMI error with `before_stepping` set as given (before the first
+/// step: an input error; while stepping: a run failure).
+fn before_stepping(e: Error, before: bool) -> Error {
     match e {
         Error::FmiCall {
             instance,
@@ -199,7 +205,7 @@ fn input(e: Error) -> Error {
             call,
             status,
             log,
-            before_stepping: true,
+            before_stepping: before,
         },
         e => e,
     }

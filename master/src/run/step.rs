@@ -4,6 +4,7 @@
 
 use std::io::IsTerminal;
 
+use super::before_stepping;
 use super::plan::Case;
 use super::setup::Running;
 use crate::checkpoint::Reason;
@@ -62,7 +63,8 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
         match stepped {
             Ok(stop) => interrupted = stop,
             Err(e) => {
-                failure = Some(while_stepping(e));
+                // An FMI error while stepping is a run failure, not an input error.
+                failure = Some(before_stepping(e, false));
                 break;
             }
         }
@@ -102,26 +104,6 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
         pressure_map,
         output_errors,
     })
-}
-
-/// An FMI error while stepping is a run failure, not an input error.
-fn while_stepping(e: Error) -> Error {
-    match e {
-        Error::FmiCall {
-            before_stepping: true,
-            instance,
-            call,
-            status,
-            log,
-        } => Error::FmiCall {
-            instance,
-            call,
-            status,
-            log,
-            before_stepping: false,
-        },
-        e => e,
-    }
 }
 
 fn progress_bar(progress: bool, n_steps: u64) -> Option<indicatif::ProgressBar> {
