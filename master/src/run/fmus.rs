@@ -26,6 +26,13 @@ pub(super) struct Fmus {
 
 /// Build (or reuse) and open the FMUs of the case.
 pub(super) fn build_or_reuse(case: &Case, scenario: &Scenario, opts: &RunOptions) -> Result<Fmus> {
+    if let Some(d) = opts.fmus_from.as_ref().filter(|d| !d.is_dir()) {
+        return Err(Error::Scenario {
+            origin: "--fmus-from".into(),
+            field: d.display().to_string(),
+            message: "is not a directory of built FMUs (projectile.fmu, sensor.fmu or target.fmu, system.ssd)".into(),
+        });
+    }
     // The case folder holds the FMUs it ran, built or reused, so it stays
     // self-contained (report, resume); a resumed run loads the FMUs of the
     // interrupted one.
