@@ -93,7 +93,12 @@ enum Cmd {
         #[arg(required_unless_present = "mode")]
         scenario: Option<PathBuf>,
         /// A field and its values, e.g. --vary projectile.velocity_mps=40,70,100,150 (repeatable: cartesian product).
-        #[arg(long = "vary", value_name = "KEY=V1,V2,...", required_unless_present = "mode", conflicts_with = "mode")]
+        #[arg(
+            long = "vary",
+            value_name = "KEY=V1,V2,...",
+            required_unless_present = "mode",
+            conflicts_with = "mode"
+        )]
         vary: Vec<String>,
         /// Output directory (the plan's folder).
         #[arg(long, required_unless_present = "mode", conflicts_with = "mode")]
@@ -367,7 +372,13 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 threads: None,
                 fmi_version: fmi.into(),
             };
-            let w = hail::sweep::plan_sweep(&scenario, &overrides(&set)?, &varies, opts.fmi_version, &out)?;
+            let w = hail::sweep::plan_sweep(
+                &scenario,
+                &overrides(&set)?,
+                &varies,
+                opts.fmi_version,
+                &out,
+            )?;
             report_plan(&w, &out);
             hail::plan::run_local(
                 &out,
@@ -476,9 +487,13 @@ fn run_one_case(rc: &[String], quiet: bool) -> anyhow::Result<u8> {
     let plan = hail::plan::Plan::read(&dir)?;
     let case = plan.case(&dir, k)?.clone();
     let out = dir.join(&case.dir);
-    match hail::plan::run_case(&dir, &plan, k, !quiet, install_interrupt())
-        .with_context(|| format!("hail sweep --run-case {} {k} ({})", dir.display(), case.name))?
-    {
+    match hail::plan::run_case(&dir, &plan, k, !quiet, install_interrupt()).with_context(|| {
+        format!(
+            "hail sweep --run-case {} {k} ({})",
+            dir.display(),
+            case.name
+        )
+    })? {
         hail::plan::CaseRun::AlreadyCompleted => {
             eprintln!(
                 "case {k} ({}) already completed: not run again (delete {} to rerun it)",

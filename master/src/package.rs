@@ -306,8 +306,7 @@ pub fn build_for(
 /// `(Nn, Nf, has a gauge output)` of a user target FMU.
 pub fn user_target_interface(user: &Path) -> Result<(usize, usize, bool)> {
     let fmu = crate::fmu::Fmu::open(user)?;
-    let (nn, nf) =
-        interface_size(fmu.model_description()).map_err(|m| Error::fmu(user, m))?;
+    let (nn, nf) = interface_size(fmu.model_description()).map_err(|m| Error::fmu(user, m))?;
     let gauge = fmu
         .model_description()
         .variable(mapping::vars::GAUGE_FORCE)

@@ -176,11 +176,15 @@ fn absolute(p: &Path) -> Result<PathBuf> {
 /// relative to the working directory when it lies below it, else absolute.
 fn resolve(dir: &Path, rel: &str) -> Result<PathBuf> {
     let abs = clean_path(&absolute(dir)?.join(rel));
-    let cwd = std::env::current_dir().ok().and_then(|c| c.canonicalize().ok());
-    Ok(match cwd.and_then(|c| abs.strip_prefix(&c).ok().map(Path::to_path_buf)) {
-        Some(r) if !r.as_os_str().is_empty() => r,
-        _ => abs,
-    })
+    let cwd = std::env::current_dir()
+        .ok()
+        .and_then(|c| c.canonicalize().ok());
+    Ok(
+        match cwd.and_then(|c| abs.strip_prefix(&c).ok().map(Path::to_path_buf)) {
+            Some(r) if !r.as_os_str().is_empty() => r,
+            _ => abs,
+        },
+    )
 }
 
 /// The structural configuration the FMUs of a scenario are built from
@@ -191,7 +195,10 @@ pub fn fmu_key(sc: &Scenario, version: FmiVersion, vtk_dir: &Path) -> Result<Str
     let mut k = format!("fmi = {}\ntarget.kind = {kind}\n", fmi_text(version));
     if kind == "pressure-bar" {
         let s = mapping::sensor_config(Some(sc)).map_err(Error::Package)?;
-        k += &format!("[sensor config]\n{}\n", toml::to_string(&s).unwrap_or_default());
+        k += &format!(
+            "[sensor config]\n{}\n",
+            toml::to_string(&s).unwrap_or_default()
+        );
     }
     if let Some(t) = &sc.target_fmu {
         k += &format!("target.fmu = {}\n", t.display());
@@ -348,8 +355,8 @@ pub fn write_plan(
         write_atomic(&fdir.join(FMU_KEY_FILE), key.as_bytes())?;
         built.push(rel);
     }
-    let text = serde_json::to_string_pretty(&plan)
-        .map_err(|e| plan_err(dir, "(plan)", e.to_string()))?;
+    let text =
+        serde_json::to_string_pretty(&plan).map_err(|e| plan_err(dir, "(plan)", e.to_string()))?;
     write_atomic(&dir.join(PLAN_FILE), (text + "\n").as_bytes())?;
     Ok(Written {
         plan,
@@ -397,7 +404,9 @@ impl Plan {
             plan_err(
                 dir,
                 "(file)",
-                format!("cannot read: {e} (write a plan with `hail sweep ... --plan-only --out DIR`)"),
+                format!(
+                    "cannot read: {e} (write a plan with `hail sweep ... --plan-only --out DIR`)"
+                ),
             )
         })?;
         let plan: Plan = serde_json::from_str(&text)
@@ -428,7 +437,11 @@ impl Plan {
         match self.fmi.as_str() {
             "2" => Ok(FmiVersion::V2),
             "3" => Ok(FmiVersion::V3),
-            v => Err(plan_err(dir, "fmi", format!("\"{v}\": allowed \"2\" or \"3\""))),
+            v => Err(plan_err(
+                dir,
+                "fmi",
+                format!("\"{v}\": allowed \"2\" or \"3\""),
+            )),
         }
     }
 

@@ -27,9 +27,9 @@ use serde::Deserialize;
 
 use crate::error::{Error, Result};
 use crate::figures::Csv;
-use crate::plot::{self, Series};
 use crate::fmu::FmiVersion;
 use crate::plan::{self, Finished, LocalOptions, PlanKind, PlannedPoint, StudyParameter, Written};
+use crate::plot::{self, Series};
 use crate::scenario::{find_file, Override, Scenario};
 use crate::sweep::{self, BatchOptions, Outcome, Point};
 

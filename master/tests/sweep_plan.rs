@@ -119,7 +119,10 @@ fn plan_then_run_case_then_collect_equals_hail_sweep() {
     assert_eq!(code, 0, "{err}");
     let reference = table_without_wall_time(&a);
     assert_eq!(reference.len(), 5);
-    assert!(reference[1..].iter().all(|r| r[4] == "completed"), "{reference:?}");
+    assert!(
+        reference[1..].iter().all(|r| r[4] == "completed"),
+        "{reference:?}"
+    );
 
     // The same as a plan, case by case.
     let b = tmp("cases");
@@ -130,7 +133,10 @@ fn plan_then_run_case_then_collect_equals_hail_sweep() {
     assert_eq!(code, 0, "{err}");
     let plan = plan_of(&b);
     assert_eq!(plan.cases.len(), 4);
-    assert!(!b.join(&plan.cases[0].dir).exists(), "--plan-only ran something");
+    assert!(
+        !b.join(&plan.cases[0].dir).exists(),
+        "--plan-only ran something"
+    );
     // One structural configuration: one FMU set for the four cases.
     assert!(plan.cases.iter().all(|c| c.fmus == "fmus/0"), "{plan:?}");
     assert_eq!(
@@ -145,14 +151,19 @@ fn plan_then_run_case_then_collect_equals_hail_sweep() {
     // Paths in the plan are relative to its folder.
     assert!(!plan.scenario.starts_with('/'), "{}", plan.scenario);
     let (code, out) = hail(&["sweep", "--collect", s(&b)]);
-    assert_eq!(code, 1, "collect of a plan with nothing run must fail: {out}");
+    assert_eq!(
+        code, 1,
+        "collect of a plan with nothing run must fail: {out}"
+    );
     assert!(out.contains("not-run: 00-"), "{out}");
     for k in 0..4 {
         let (code, err) = hail(&["sweep", "--run-case", s(&b), &k.to_string(), "--quiet"]);
         assert_eq!(code, 0, "case {k}: {err}");
     }
     // The cases load the plan's FMUs (hard links of one file), not their own build.
-    let shared = std::fs::metadata(b.join("fmus/0/projectile.fmu")).unwrap().ino();
+    let shared = std::fs::metadata(b.join("fmus/0/projectile.fmu"))
+        .unwrap()
+        .ino();
     for c in &plan.cases {
         let m = std::fs::metadata(b.join(&c.dir).join("fmus/projectile.fmu")).unwrap();
         assert_eq!(m.ino(), shared, "{} rebuilt its FMU", c.name);
@@ -171,23 +182,38 @@ fn plan_then_run_case_then_collect_equals_hail_sweep() {
         serde_json::from_str(&std::fs::read_to_string(b.join("progress.json")).unwrap()).unwrap();
     assert_eq!(progress["completed"], 4);
     assert_eq!(progress["finished"], true);
-    assert!(b.join("peak_force_vs_projectile_velocity_mps.png").is_file());
+    assert!(b
+        .join("peak_force_vs_projectile_velocity_mps.png")
+        .is_file());
 
     // Damage: an unreadable summary, a case folder gone, a completed case
     // without its forces.csv. Collect reports each, exit 1.
-    std::fs::write(b.join(&plan.cases[1].dir).join("summary.json"), "{ not json").unwrap();
+    std::fs::write(
+        b.join(&plan.cases[1].dir).join("summary.json"),
+        "{ not json",
+    )
+    .unwrap();
     std::fs::remove_dir_all(b.join(&plan.cases[2].dir)).unwrap();
     std::fs::remove_file(b.join(&plan.cases[3].dir).join("forces.csv")).unwrap();
     let (code, err) = hail(&["sweep", "--collect", s(&b)]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("corrupt: 01-") && err.contains("summary.json unreadable"), "{err}");
+    assert!(
+        err.contains("corrupt: 01-") && err.contains("summary.json unreadable"),
+        "{err}"
+    );
     assert!(err.contains("not-run: 02-"), "{err}");
-    assert!(err.contains("corrupt: 03-") && err.contains("forces.csv is missing"), "{err}");
+    assert!(
+        err.contains("corrupt: 03-") && err.contains("forces.csv is missing"),
+        "{err}"
+    );
     assert!(err.contains("3 of 4 cases not completed"), "{err}");
     let damaged = table_without_wall_time(&b);
     assert_eq!(damaged[1], reference[1], "the completed case keeps its row");
     assert_eq!(
-        damaged[1..].iter().map(|r| r[4].as_str()).collect::<Vec<_>>(),
+        damaged[1..]
+            .iter()
+            .map(|r| r[4].as_str())
+            .collect::<Vec<_>>(),
         vec!["completed", "corrupt", "not-run", "corrupt"]
     );
     let (_, status) = hail(&["sweep", "--status", s(&b), "--json"]);
