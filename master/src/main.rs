@@ -502,7 +502,15 @@ fn run_one_case(rc: &[String], quiet: bool) -> anyhow::Result<u8> {
             );
             Ok(0)
         }
-        hail::plan::CaseRun::Ran(report) => finish_run(&report, &out, quiet),
+        hail::plan::CaseRun::Ran { report, resumed } => {
+            if resumed {
+                eprintln!(
+                    "case {k} ({}) resumed from the checkpoint of its interrupted run",
+                    case.name
+                );
+            }
+            finish_run(&report, &out, quiet)
+        }
     }
 }
 

@@ -608,8 +608,12 @@ pub fn case_state_now(dir: &Path, c: &Case) -> CaseState {
 pub enum CaseRun {
     /// The case had completed before: nothing was run.
     AlreadyCompleted,
-    /// The case ran (or resumed) to its end, failed or was interrupted.
-    Ran(Box<RunReport>),
+    /// The case ran to its end, failed or was interrupted; `resumed`: it
+    /// continued from the checkpoint of an interrupted run.
+    Ran {
+        report: Box<RunReport>,
+        resumed: bool,
+    },
 }
 
 /// An exclusive advisory lock on a file (released when dropped or when the
@@ -671,14 +675,18 @@ pub fn run_case(
         return Ok(CaseRun::AlreadyCompleted);
     }
     let _ = std::fs::remove_file(out.join(CASE_ERROR_FILE));
-    let r = run_case_unlocked(dir, plan, c, &out, state.state, progress, watch_interrupt);
+    let resumed = state.state == State::Interrupted && checkpoint::load(&out).is_ok();
+    let r = run_case_unlocked(dir, plan, c, &out, resumed, progress, watch_interrupt);
     if let Err(e) = &r {
         let _ = std::fs::write(
             out.join(CASE_ERROR_FILE),
             format!("refused before stepping: {e}\n"),
         );
     }
-    r.map(|rep| CaseRun::Ran(Box::new(rep)))
+    r.map(|rep| CaseRun::Ran {
+        report: Box::new(rep),
+        resumed,
+    })
 }
 
 fn run_case_unlocked(
@@ -686,11 +694,11 @@ fn run_case_unlocked(
     plan: &Plan,
     c: &Case,
     out: &Path,
-    state: State,
+    resume: bool,
     progress: bool,
     watch_interrupt: bool,
 ) -> Result<RunReport> {
-    if state == State::Interrupted && checkpoint::load(out).is_ok() {
+    if resume {
         return checkpoint::resume(out, progress, watch_interrupt);
     }
     let version = plan.fmi_version(dir)?;

@@ -53,7 +53,8 @@ def plan_status(hail, plan_dir):
 def run_case(hail, plan_dir, k, threads=None):
     """Run case ``k`` of the plan in ``plan_dir``: ``hail sweep --run-case
     DIR K`` in a subprocess (the Dask task). Returns a dict with
-    ``index``, ``status`` ("completed" / "failed"), ``exit_code``,
+    ``index``, ``status`` ("completed" / "failed"), ``resumed`` (it
+    continued an interrupted run from its checkpoint), ``exit_code``,
     ``wall_s``, ``host``, ``message`` (the last lines hail printed).
     Raises :class:`CaseError` when hail was killed or interrupted, so
     that Dask runs the case again (``retries``)."""
@@ -79,6 +80,7 @@ def run_case(hail, plan_dir, k, threads=None):
     return {
         "index": k,
         "status": RESULT_CODES[p.returncode],
+        "resumed": "resumed from the checkpoint" in p.stderr,
         "exit_code": p.returncode,
         "wall_s": time.time() - t0,
         "host": host,
@@ -227,7 +229,8 @@ def run_plan(plan_dir, client, hail=None, retries=2, threads=None, quiet=False, 
                     book.completed += 1
                 else:
                     book.failed.append({"name": names[k], "state": "failed", "detail": r["message"]})
-                tail = f"{r['status']} on {r['host']} ({r['wall_s']:.0f} s)"
+                resumed = ", resumed from the checkpoint of its interrupted run" if r.get("resumed") else ""
+                tail = f"{r['status']} on {r['host']} ({r['wall_s']:.0f} s{resumed})"
                 if r["status"] != "completed":
                     tail += f": {r['message']}"
             except Exception as e:  # noqa: BLE001: the task's error is the case's outcome

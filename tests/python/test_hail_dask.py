@@ -1,9 +1,10 @@
 """hail-dask (python/, docs/sweeps.md): a plan run on a Dask LocalCluster
 gives the sweep.csv of `hail sweep --jobs 1` (every column but the wall
 time: the runs are deterministic); a case whose hail is killed in the
-middle of its run is not marked completed, collect reports it, Dask's
-retry or a resubmission completes it, and a resubmission runs only what
-is missing.
+middle of its run is not marked completed and collect reports it; a
+resubmission runs only what is missing; a case stopped by SIGTERM (a
+preempted job) is retried by Dask and resumes from its checkpoint, with the
+same result as an uninterrupted run.
 
 Cheap cases: the rigid wall at 6 mm spacing (304 particles), 60 us for the
 6-case sweep, 0.8 ms for the two cases of the kill test (long enough to be
@@ -99,8 +100,8 @@ def our_hail_pids(plan_dir, k):
     return pids
 
 
-def kill_case_in_the_middle(proc, plan_dir, k, case_dir):
-    """Wait until case k's hail has run for a while, then SIGKILL it."""
+def kill_case_in_the_middle(proc, plan_dir, k, case_dir, sig=signal.SIGKILL):
+    """Wait until case k's hail has run for a while, then send it `sig`."""
     deadline = time.time() + 120
     while time.time() < deadline:
         pids = our_hail_pids(plan_dir, k)
@@ -108,7 +109,7 @@ def kill_case_in_the_middle(proc, plan_dir, k, case_dir):
             time.sleep(0.4)  # in the middle of its run: it takes seconds
             assert not (case_dir / "summary.json").exists(), "the case ended before it could be killed"
             for pid in pids:
-                os.kill(pid, signal.SIGKILL)
+                os.kill(pid, sig)
             return
         assert proc.poll() is None, proc.stdout.read()
         time.sleep(0.05)
@@ -135,14 +136,19 @@ def test_killed_case_is_reported_then_retried_or_resubmitted(tmp_path):
     status = run_hail("sweep", "--status", plan, check=True).stdout
     assert "incomplete" in status and "completed" in status
 
-    # 2. Resubmitted with retries: only case 1 runs; killed again, Dask runs
-    #    it once more and the plan completes.
+    # 2. Resubmitted with retries: only case 1 runs. Stopped again, by
+    #    SIGTERM this time (a preempted job): hail writes a checkpoint and
+    #    exits 130, Dask runs the task once more, and --run-case resumes the
+    #    case from its checkpoint to the end.
     before = (case0 / "summary.json").read_bytes()
     proc = hail_dask("run", plan, "--local", "2", "--retries", "1", wait=False)
-    kill_case_in_the_middle(proc, plan, 1, case1)
+    kill_case_in_the_middle(proc, plan, 1, case1, signal.SIGTERM)
     out, _ = proc.communicate(timeout=300)
     assert proc.returncode == 0, out
     assert "1 of 2 cases to run (1 already completed)" in out, out
+    assert "resumed from the checkpoint of its interrupted run" in out, out
+    assert "FAILED" not in out, out
+    assert not (case1 / "checkpoint").exists(), "a completed run deletes its checkpoint"
     assert "2/2 done, 0 running, 0 failed" in out, out
     assert (case0 / "summary.json").read_bytes() == before, "a completed case was run again"
     rows = table(plan)
