@@ -407,7 +407,7 @@ pub fn resume(out: &Path, progress: bool, watch_interrupt: bool) -> Result<RunRe
         out: out.to_path_buf(),
         progress,
         fmi_version: ck.fmi_version()?,
-        prebuilt_fmus: None,
+        fmus_from: None,
     };
     let ctl = RunControl {
         checkpoint_every_s: ck.meta.checkpoint_every_s,

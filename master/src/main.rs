@@ -277,7 +277,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 out: out.clone(),
                 progress: !quiet,
                 fmi_version: fmi.into(),
-                prebuilt_fmus: None,
+                fmus_from: None,
             };
             let ctl = hail::checkpoint::RunControl {
                 checkpoint_every_s: checkpoint_every,

@@ -736,7 +736,7 @@ fn run_case_unlocked(
         out: out.to_path_buf(),
         progress,
         fmi_version: version,
-        prebuilt_fmus: Some(fdir),
+        fmus_from: Some(fdir),
     };
     let ctl = checkpoint::RunControl {
         checkpoint_every_s: None,

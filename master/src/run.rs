@@ -68,10 +68,10 @@ pub struct RunOptions {
     pub progress: bool,
     /// FMI version of the FMUs built for the run.
     pub fmi_version: FmiVersion,
-    /// FMUs already built for this scenario (a sweep plan's
-    /// `DIR/fmus/<n>/`, see `sweep`): linked into `out/fmus/`
-    /// ([`package::link_fmus`]) instead of being built again.
-    pub prebuilt_fmus: Option<PathBuf>,
+    /// Load the FMUs already built in this directory for this scenario (a
+    /// sweep plan's `DIR/fmus/<n>/`, see `plan`) instead of building them:
+    /// linked into `out/fmus/` ([`package::link_fmus`]).
+    pub fmus_from: Option<PathBuf>,
 }
 
 /// Where a failed run stopped.
@@ -319,7 +319,7 @@ pub fn run_with(
     };
     // Build the FMUs, or reuse those already built (a resumed run's own, a
     // sweep plan's shared set).
-    match (&opts.prebuilt_fmus, resuming) {
+    match (&opts.fmus_from, resuming) {
         (_, true) => {}
         (Some(dir), false) => package::link_fmus(dir, &fmus)?,
         (None, false) => package::build_for(scenario, &fmus, opts.fmi_version, &vtk_dir)?,

@@ -105,8 +105,8 @@ def kill_case_in_the_middle(proc, plan_dir, k, case_dir, sig=signal.SIGKILL):
     deadline = time.time() + 120
     while time.time() < deadline:
         pids = our_hail_pids(plan_dir, k)
-        if pids and (case_dir / "fmus" / "projectile.fmu").exists():
-            time.sleep(0.4)  # in the middle of its run: it takes seconds
+        if pids and (case_dir / "parameters.json").exists():
+            time.sleep(0.4)  # in the middle of its run (set up, stepping): it takes seconds
             assert not (case_dir / "summary.json").exists(), "the case ended before it could be killed"
             for pid in pids:
                 os.kill(pid, sig)
