@@ -176,11 +176,15 @@ fn absolute(p: &Path) -> Result<PathBuf> {
 /// relative to the working directory when it lies below it, else absolute.
 fn resolve(dir: &Path, rel: &str) -> Result<PathBuf> {
     let abs = clean_path(&absolute(dir)?.join(rel));
-    let cwd = std::env::current_dir().ok().and_then(|c| c.canonicalize().ok());
-    Ok(match cwd.and_then(|c| abs.strip_prefix(&c).ok().map(Path::to_path_buf)) {
-        Some(r) if !r.as_os_str().is_empty() => r,
-        _ => abs,
-    })
+    let cwd = std::env::current_dir()
+        .ok()
+        .and_then(|c| c.canonicalize().ok());
+    Ok(
+        match cwd.and_then(|c| abs.strip_prefix(&c).ok().map(Path::to_path_buf)) {
+            Some(r) if !r.as_os_str().is_empty() => r,
+            _ => abs,
+        },
+    )
 }
 
 /// The structural configuration the FMUs of a scenario are built from
@@ -191,7 +195,10 @@ pub fn fmu_key(sc: &Scenario, version: FmiVersion, vtk_dir: &Path) -> Result<Str
     let mut k = format!("fmi = {}\ntarget.kind = {kind}\n", fmi_text(version));
     if kind == "pressure-bar" {
         let s = mapping::sensor_config(Some(sc)).map_err(Error::Package)?;
-        k += &format!("[sensor config]\n{}\n", toml::to_string(&s).unwrap_or_default());
+        k += &format!(
+            "[sensor config]\n{}\n",
+            toml::to_string(&s).unwrap_or_default()
+        );
     }
     if let Some(t) = &sc.target_fmu {
         k += &format!("target.fmu = {}\n", t.display());
@@ -348,8 +355,8 @@ pub fn write_plan(
         write_atomic(&fdir.join(FMU_KEY_FILE), key.as_bytes())?;
         built.push(rel);
     }
-    let text = serde_json::to_string_pretty(&plan)
-        .map_err(|e| plan_err(dir, "(plan)", e.to_string()))?;
+    let text =
+        serde_json::to_string_pretty(&plan).map_err(|e| plan_err(dir, "(plan)", e.to_string()))?;
     write_atomic(&dir.join(PLAN_FILE), (text + "\n").as_bytes())?;
     Ok(Written {
         plan,
@@ -397,7 +404,9 @@ impl Plan {
             plan_err(
                 dir,
                 "(file)",
-                format!("cannot read: {e} (write a plan with `hail sweep ... --plan-only --out DIR`)"),
+                format!(
+                    "cannot read: {e} (write a plan with `hail sweep ... --plan-only --out DIR`)"
+                ),
             )
         })?;
         let plan: Plan = serde_json::from_str(&text)
@@ -428,7 +437,11 @@ impl Plan {
         match self.fmi.as_str() {
             "2" => Ok(FmiVersion::V2),
             "3" => Ok(FmiVersion::V3),
-            v => Err(plan_err(dir, "fmi", format!("\"{v}\": allowed \"2\" or \"3\""))),
+            v => Err(plan_err(
+                dir,
+                "fmi",
+                format!("\"{v}\": allowed \"2\" or \"3\""),
+            )),
         }
     }
 
@@ -592,8 +605,12 @@ pub fn case_state_now(dir: &Path, c: &Case) -> CaseState {
 pub enum CaseRun {
     /// The case had completed before: nothing was run.
     AlreadyCompleted,
-    /// The case ran (or resumed) to its end, failed or was interrupted.
-    Ran(Box<RunReport>),
+    /// The case ran to its end, failed or was interrupted; `resumed`: it
+    /// continued from the checkpoint of an interrupted run.
+    Ran {
+        report: Box<RunReport>,
+        resumed: bool,
+    },
 }
 
 /// An exclusive advisory lock on a file (released when dropped or when the
@@ -650,14 +667,18 @@ pub fn run_case(
         return Ok(CaseRun::AlreadyCompleted);
     }
     let _ = std::fs::remove_file(out.join(CASE_ERROR_FILE));
-    let r = run_case_unlocked(dir, plan, c, &out, state.state, progress, watch_interrupt);
+    let resumed = state.state == State::Interrupted && checkpoint::load(&out).is_ok();
+    let r = run_case_unlocked(dir, plan, c, &out, resumed, progress, watch_interrupt);
     if let Err(e) = &r {
         let _ = std::fs::write(
             out.join(CASE_ERROR_FILE),
             format!("refused before stepping: {e}\n"),
         );
     }
-    r.map(|rep| CaseRun::Ran(Box::new(rep)))
+    r.map(|rep| CaseRun::Ran {
+        report: Box::new(rep),
+        resumed,
+    })
 }
 
 fn run_case_unlocked(
@@ -665,11 +686,11 @@ fn run_case_unlocked(
     plan: &Plan,
     c: &Case,
     out: &Path,
-    state: State,
+    resume: bool,
     progress: bool,
     watch_interrupt: bool,
 ) -> Result<RunReport> {
-    if state == State::Interrupted && checkpoint::load(out).is_ok() {
+    if resume {
         return run::resume(out, progress, watch_interrupt);
     }
     let version = plan.fmi_version(dir)?;
