@@ -174,7 +174,7 @@ fn fmus_built_for_another_case_are_refused() {
     );
     // A directory without the system's FMUs.
     let e = refused(&[], FmiVersion::V2, &a);
-    assert!(e.contains("system.ssd"), "{e}");
+    assert!(e.contains("no projectile.fmu to reuse"), "{e}");
     let _ = std::fs::remove_dir_all(&a);
 }
 
@@ -247,7 +247,13 @@ fn resume_loads_the_reused_fmus_again() {
     assert_eq!(code, 130, "{err}");
     let (code, err) = hail(&["resume", b.to_str().unwrap(), "--quiet"], &[]);
     assert_eq!(code, 0, "{err}");
-    assert!(!b.join("fmus").exists());
+    // the resumed run loaded the links of the reused FMUs, built nothing
+    use std::os::unix::fs::MetadataExt;
+    let ino = |p: &Path| std::fs::metadata(p).unwrap().ino();
+    assert_eq!(
+        ino(&a.join("fmus/projectile.fmu")),
+        ino(&b.join("fmus/projectile.fmu"))
+    );
     same_csv(&a, &b);
     for x in [a, b] {
         let _ = std::fs::remove_dir_all(x);
