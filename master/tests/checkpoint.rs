@@ -178,7 +178,11 @@ fn stop_at_a_tick_then_resume_is_bit_for_bit() {
         sb["wall_time_s"].as_f64().unwrap(),
         sb["wall_time_total_s"].as_f64().unwrap(),
     );
-    assert_eq!(total, before + part, "{sb}");
+    // (serde_json's default float parsing may be 1 ulp off: relative 1e-12.)
+    assert!(
+        (total - (before + part)).abs() <= 1e-12 * total,
+        "{total} vs {before} + {part}: {sb}"
+    );
 
     // Nothing left to resume.
     let (code, err) = hail(&["resume", b.to_str().unwrap(), "--quiet"], &[]);

@@ -60,6 +60,7 @@
 //! integer ticks; every file except `summary.json`'s wall times is
 //! bit-for-bit reproducible when the units are.
 
+mod files;
 mod fmus;
 mod plan;
 mod setup;
@@ -74,7 +75,8 @@ use crate::error::{Error, ErrorKind, Result};
 use crate::fmu::FmiVersion;
 use crate::scenario::Scenario;
 
-pub use summary::{write_summary, CouplingRecord, Failure, RunRecord, RunTimeRecord, Summary};
+pub use files::{CouplingRecord, RunRecord, RunTimeRecord};
+pub use summary::{write_summary, Failure, Summary};
 
 /// Files of a run directory that a new run removes first (outputs of an
 /// earlier run must not pass for this one's).

@@ -7,10 +7,10 @@ use std::collections::{BTreeMap, HashMap};
 
 use fmi_export::{Causality, VarType};
 
+use super::files::{write_json, CouplingRecord, RunRecord, RunTimeRecord};
 use super::fmus::Fmus;
 use super::input;
 use super::plan::Case;
-use super::summary::{write_json, CouplingRecord, RunRecord, RunTimeRecord};
 use crate::checkpoint::{self, RunControl};
 use crate::cosim::observers::{Column, CsvObserver, SummaryObserver};
 use crate::cosim::{

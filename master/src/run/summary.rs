@@ -1,14 +1,13 @@
 //! Stage 5 of a run: summarise. Figures, the 50 us band-limited peaks,
 //! the `INCOMPLETE` marker of an incomplete run and `DIR/summary.json`,
-//! written last (temp file, then rename); also the record types of
-//! `parameters.json` and the JSON writer.
+//! written last (temp file, then rename).
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::files::write_json;
 use super::plan::Case;
 use super::setup::Running;
 use super::step::Stepped;
@@ -16,7 +15,6 @@ use super::{RunOptions, RunReport};
 use crate::checkpoint;
 use crate::error::{Error, Result};
 use crate::figures;
-use crate::package;
 use crate::scenario::Scenario;
 
 /// Where a failed run stopped.
@@ -288,39 +286,6 @@ fn vtk_snapshots(dir: &Path) -> u64 {
                 .count() as u64
         })
         .unwrap_or(0)
-}
-
-/// What `hail run` set on each unit and how it coupled them
-/// (`DIR/parameters.json`): enough to repeat the run with another master,
-/// e.g. fmpy (tests/python/fmu_tools.py).
-#[derive(Debug, Clone, Serialize)]
-pub struct RunRecord {
-    /// unit name -> FMU parameter name -> value
-    pub parameters: BTreeMap<String, BTreeMap<String, serde_json::Value>>,
-    pub coupling: CouplingRecord,
-    pub run: RunTimeRecord,
-}
-
-#[derive(Debug, Clone, Serialize)]
-pub struct CouplingRecord {
-    pub algorithm: String,
-    pub step_s: f64,
-    /// unit name -> step multiple of the base step
-    pub multiples: BTreeMap<String, u64>,
-}
-
-#[derive(Debug, Clone, Serialize)]
-pub struct RunTimeRecord {
-    pub end_time_s: f64,
-}
-
-/// Write a JSON file (temp file, then rename).
-pub(super) fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
-    let tmp = package::tmp_name(path);
-    let mut text = serde_json::to_string_pretty(value).unwrap_or_default();
-    text.push('\n');
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }
 
 /// Write `DIR/summary.json` (temp file, then rename).
