@@ -1,0 +1,371 @@
+//! Intralaminar ply damage: the Hashin (1980) failure criteria per mode
+//! and energy-regularised linear softening, as a material-point model.
+//!
+//! **Criteria** (Z. Hashin, "Failure criteria for unidirectional fiber
+//! composites", J. Applied Mechanics 47 (1980) 329-334, the 3-D
+//! quadratic forms), on the effective stress `s` in the ply frame:
+//!
+//! - fibre tension (`s11 >= 0`): `(s11/XT)^2 + (s12^2 + s13^2)/SL^2 = 1`;
+//! - fibre compression (`s11 < 0`): `-s11 = XC`;
+//! - matrix tension (`s22 + s33 >= 0`): `(s22 + s33)^2/YT^2 +
+//!   (s23^2 - s22 s33)/ST^2 + (s12^2 + s13^2)/SL^2 = 1`;
+//! - matrix compression (`s22 + s33 < 0`): `[(YC/(2 ST))^2 - 1] (s22 +
+//!   s33)/YC + (s22 + s33)^2/(4 ST^2) + (s23^2 - s22 s33)/ST^2 + (s12^2 +
+//!   s13^2)/SL^2 = 1`.
+//!
+//! Each mode's failure index `r` is the load factor's inverse: `F(s / r) =
+//! 1` (for the homogeneous quadratic modes `r = sqrt(F)`), so `r` is
+//! homogeneous of degree one in the stress and `r = 1` at onset in every
+//! mode.
+//!
+//! **Damage** (Matzenmiller, Lubliner & Taylor 1995; Lapczyk & Hurtado,
+//! "Progressive damage modeling in fiber-reinforced materials", Composites
+//! A 38 (2007) 2333-2341): the compliance of the damaged ply is the
+//! undamaged one with `1/E1 -> 1/((1-df) E1)`, `1/E2, 1/E3 -> 1/((1-dm)
+//! E2)` and every shear compliance `1/G -> 1/((1-ds) G)`; `df = d_ft` if
+//! `s11 >= 0` else `d_fc`, `dm = d_mt` if `s22 + s33 >= 0` else `d_mc`,
+//! `ds = 1 - (1-d_ft)(1-d_fc)(1-d_mt)(1-d_mc)`. The criteria use the
+//! effective stress `s = M sigma`, `M = diag(1/(1-df), 1/(1-dm), ...)`
+//! (Lapczyk & Hurtado eq. 4), evaluated with the damage of the previous
+//! call (explicit update).
+//!
+//! **Softening** (crack band, Z.P. Bazant & B.H. Oh, "Crack band theory for
+//! fracture of concrete", Materials and Structures 16 (1983) 155-177):
+//! linear softening whose area is the mode's fracture energy per unit
+//! volume of the element band, `G_I / L_c`. Under the mode's uniaxial
+//! stress, `sigma = X (eps_f - eps)/(eps_f - eps_0)` with `eps_0 = X/E`,
+//! `eps_f = 2 G_I/(X L_c)`; in terms of the failure index `r = E eps / X`
+//! that is `d(r) = r_f (r - 1) / (r (r_f - 1))`, `r_f = 2 G_I E/(X^2
+//! L_c)` (E = E1 for the fibre modes, E2 for the matrix modes). The
+//! history variable is the largest `r` reached (damage never heals).
+//!
+//! When an element is so large that `r_f <= 1` (`L_c >= 2 G E / X^2`, the
+//! softening branch would snap back), the mode's strength is reduced to
+//! `X_eff = sqrt(2 G E / L_c)` with an immediate drop, which still
+//! dissipates `G / L_c` (Bazant & Oh 1983, section "large elements");
+//! [`HashinPly::strength_factors`] reports it.
+
+use materials::Sym;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_open, Result};
+use crate::ply::{eng, invert_orthotropic, Mat6, PlyMaterial, Rotation};
+
+/// Largest damage of a mode (a fully cracked ply keeps `1 - D_MAX` of its
+/// stiffness so the element stays well posed).
+pub const D_MAX: f64 = 0.999;
+
+/// The four Hashin failure modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Mode {
+    FibreTension = 0,
+    FibreCompression = 1,
+    MatrixTension = 2,
+    MatrixCompression = 3,
+}
+
+impl Mode {
+    /// All modes in index order.
+    pub const ALL: [Mode; 4] = [
+        Mode::FibreTension,
+        Mode::FibreCompression,
+        Mode::MatrixTension,
+        Mode::MatrixCompression,
+    ];
+
+    /// Short name used in outputs: `ft`, `fc`, `mt`, `mc`.
+    pub fn tag(self) -> &'static str {
+        match self {
+            Mode::FibreTension => "ft",
+            Mode::FibreCompression => "fc",
+            Mode::MatrixTension => "mt",
+            Mode::MatrixCompression => "mc",
+        }
+    }
+}
+
+/// History of one material point.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct PlyState {
+    /// Largest failure index reached per mode ([`Mode`] order).
+    pub r: [f64; 4],
+    /// Damage per mode, 0 (intact) to [`D_MAX`].
+    pub d: [f64; 4],
+    /// Energy dissipated by damage (J/m^3).
+    pub dissipated: f64,
+}
+
+impl PlyState {
+    /// True once any mode has reached its criterion.
+    pub fn damaged(&self) -> bool {
+        self.d.iter().any(|&d| d > 0.0)
+    }
+}
+
+/// A ply's damage model at one characteristic element length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HashinPly {
+    c0: Mat6,
+    s0: Mat6,
+    xt: f64,
+    xc: f64,
+    yt: f64,
+    yc: f64,
+    sl: f64,
+    st: f64,
+    rf: [f64; 4],
+    kappa: [f64; 4],
+    lc: f64,
+}
+
+impl HashinPly {
+    /// The model of `ply` in elements of characteristic length `lc` (m):
+    /// the width of the crack band (for the plate, the in-plane element
+    /// size).
+    pub fn new(ply: &PlyMaterial, lc: f64) -> Result<Self> {
+        ply.validate()?;
+        check_open("characteristic element length", lc, 0.0, f64::INFINITY, "m")?;
+        let pairs = [
+            (ply.G_ft_Jpm2, ply.E1_Pa, ply.XT_Pa),
+            (ply.G_fc_Jpm2, ply.E1_Pa, ply.XC_Pa),
+            (ply.G_mt_Jpm2, ply.E2_Pa, ply.YT_Pa),
+            (ply.G_mc_Jpm2, ply.E2_Pa, ply.YC_Pa),
+        ];
+        let mut rf = [0.0; 4];
+        let mut kappa = [1.0; 4];
+        for (k, (g, e, x)) in pairs.into_iter().enumerate() {
+            let r = 2.0 * g * e / (x * x * lc);
+            if r > 1.0 {
+                rf[k] = r;
+            } else {
+                // Bazant & Oh: X_eff^2 = 2 G E / L_c = r X^2, immediate drop
+                rf[k] = 1.0;
+                kappa[k] = r.sqrt();
+            }
+        }
+        Ok(HashinPly {
+            c0: ply.stiffness(),
+            s0: ply.compliance(),
+            xt: ply.XT_Pa,
+            xc: ply.XC_Pa,
+            yt: ply.YT_Pa,
+            yc: ply.YC_Pa,
+            sl: ply.SL_Pa,
+            st: ply.ST_Pa,
+            rf,
+            kappa,
+            lc,
+        })
+    }
+
+    /// The characteristic length the model was built for (m).
+    pub fn characteristic_length(&self) -> f64 {
+        self.lc
+    }
+
+    /// Strength factor per mode: 1, or `X_eff / X < 1` where the element is
+    /// larger than `2 G E / X^2` (see the module docs).
+    pub fn strength_factors(&self) -> [f64; 4] {
+        self.kappa
+    }
+
+    /// `r_f = eps_f / eps_0` per mode (1 for an immediate drop).
+    pub fn softening_ratios(&self) -> [f64; 4] {
+        self.rf
+    }
+
+    /// The undamaged engineering stiffness in the ply frame.
+    pub fn stiffness0(&self) -> &Mat6 {
+        &self.c0
+    }
+
+    /// Hashin failure indices `[ft, fc, mt, mc]` of a ply-frame tensor
+    /// stress (0 for the mode of the other sign), before any strength
+    /// reduction.
+    pub fn failure_indices(&self, s: &Sym) -> [f64; 4] {
+        let (s11, s22, s33, s12, s23, s31) = (s[0], s[1], s[2], s[3], s[4], s[5]);
+        let shear_l = (s12 * s12 + s31 * s31) / (self.sl * self.sl);
+        let mut r = [0.0; 4];
+        if s11 >= 0.0 {
+            r[0] = ((s11 / self.xt).powi(2) + shear_l).sqrt();
+        } else {
+            r[1] = -s11 / self.xc;
+        }
+        let i2 = s22 + s33;
+        // s23^2 - s22 s33 + (s22 + s33)^2 / 4 = (s22 - s33)^2 / 4 + s23^2 >= 0
+        let trans = (s23 * s23 - s22 * s33) / (self.st * self.st);
+        if i2 >= 0.0 {
+            r[2] = ((i2 / self.yt).powi(2) + trans + shear_l).max(0.0).sqrt();
+        } else {
+            // a r + b = r^2 from F(s / r) = 1, F = a_lin + b_quad
+            let a = ((self.yc / (2.0 * self.st)).powi(2) - 1.0) * i2 / self.yc;
+            let b = (i2 / (2.0 * self.st)).powi(2) + trans + shear_l;
+            r[3] = 0.5 * (a + (a * a + 4.0 * b.max(0.0)).sqrt());
+        }
+        r
+    }
+
+    fn damage_of(&self, k: usize, r: f64) -> f64 {
+        if r <= 1.0 {
+            0.0
+        } else if self.rf[k] <= 1.0 {
+            D_MAX
+        } else {
+            (self.rf[k] * (r - 1.0) / (r * (self.rf[k] - 1.0))).min(D_MAX)
+        }
+    }
+
+    /// Active `(df, dm, ds)` for the sign of the effective stress.
+    #[inline]
+    fn active(d: &[f64; 4], fibre_tension: bool, matrix_tension: bool) -> (f64, f64, f64) {
+        let df = if fibre_tension { d[0] } else { d[1] };
+        let dm = if matrix_tension { d[2] } else { d[3] };
+        let ds = 1.0 - (1.0 - d[0]) * (1.0 - d[1]) * (1.0 - d[2]) * (1.0 - d[3]);
+        (df, dm, ds)
+    }
+
+    /// Engineering stiffness of the damaged ply (ply frame).
+    pub fn damaged_stiffness(&self, df: f64, dm: f64, ds: f64) -> Mat6 {
+        if df == 0.0 && dm == 0.0 && ds == 0.0 {
+            return self.c0;
+        }
+        let mut s = self.s0;
+        s[0][0] /= 1.0 - df;
+        s[1][1] /= 1.0 - dm;
+        s[2][2] /= 1.0 - dm;
+        for k in 3..6 {
+            s[k][k] /= 1.0 - ds;
+        }
+        invert_orthotropic(&s)
+    }
+
+    /// Stress (tensor, ply frame) of the ply-frame tensor strain `eps`,
+    /// updating the history `st`.
+    pub fn stress_ply(&self, eps: &Sym, st: &mut PlyState) -> Sym {
+        let e = eng(eps);
+        let c_old = if st.d == [0.0; 4] {
+            self.c0
+        } else {
+            // sign of the effective stress from the undamaged response
+            let s0 = orth_mul(&self.c0, &e);
+            let (df, dm, ds) = Self::active(&st.d, s0[0] >= 0.0, s0[1] + s0[2] >= 0.0);
+            self.damaged_stiffness(df, dm, ds)
+        };
+        let sig_old = orth_mul(&c_old, &e);
+        // effective stress s = M sigma (per component: sigma / (1 - d))
+        let s0 = orth_mul(&self.c0, &e);
+        let (df, dm, ds) = Self::active(&st.d, s0[0] >= 0.0, s0[1] + s0[2] >= 0.0);
+        let eff = [
+            sig_old[0] / (1.0 - df),
+            sig_old[1] / (1.0 - dm),
+            sig_old[2] / (1.0 - dm),
+            sig_old[3] / (1.0 - ds),
+            sig_old[4] / (1.0 - ds),
+            sig_old[5] / (1.0 - ds),
+        ];
+        let r_now = self.failure_indices(&eff);
+        let mut changed = false;
+        for k in 0..4 {
+            let r = r_now[k] / self.kappa[k];
+            if r > st.r[k] {
+                st.r[k] = r;
+                let d = self.damage_of(k, r);
+                if d > st.d[k] {
+                    st.d[k] = d;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            return sig_old;
+        }
+        let (df, dm, ds) = Self::active(&st.d, s0[0] >= 0.0, s0[1] + s0[2] >= 0.0);
+        let sig = orth_mul(&self.damaged_stiffness(df, dm, ds), &e);
+        // energy released by the stiffness drop at this strain:
+        // psi(eps, d_old) - psi(eps, d_new) = 1/2 e.(sigma_old - sigma_new)
+        let mut w = 0.0;
+        for k in 0..6 {
+            w += e[k] * (sig_old[k] - sig[k]);
+        }
+        st.dissipated += 0.5 * w.max(0.0);
+        sig
+    }
+
+    /// Stress (tensor, laminate frame) of a laminate-frame tensor strain in
+    /// a ply laid at `rot`.
+    #[inline]
+    pub fn stress_laminate(&self, rot: &Rotation, eps: &Sym, st: &mut PlyState) -> Sym {
+        rot.to_laminate(&self.stress_ply(&rot.to_ply(eps), st))
+    }
+}
+
+/// Orthotropic engineering stiffness times an engineering strain, returned
+/// as a *tensor* stress (stress shear components are the same in both
+/// conventions).
+#[inline]
+fn orth_mul(c: &Mat6, e: &[f64; 6]) -> Sym {
+    [
+        c[0][0] * e[0] + c[0][1] * e[1] + c[0][2] * e[2],
+        c[1][0] * e[0] + c[1][1] * e[1] + c[1][2] * e[2],
+        c[2][0] * e[0] + c[2][1] * e[1] + c[2][2] * e[2],
+        c[3][3] * e[3],
+        c[4][4] * e[4],
+        c[5][5] * e[5],
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn onset_indices_are_one_at_the_strengths() {
+        let p = PlyMaterial::im7_8552();
+        let h = HashinPly::new(&p, 0.5e-3).unwrap();
+        let cases = [
+            ([p.XT_Pa, 0.0, 0.0, 0.0, 0.0, 0.0], 0),
+            ([-p.XC_Pa, 0.0, 0.0, 0.0, 0.0, 0.0], 1),
+            ([0.0, p.YT_Pa, 0.0, 0.0, 0.0, 0.0], 2),
+            ([0.0, -p.YC_Pa, 0.0, 0.0, 0.0, 0.0], 3),
+            ([0.0, 0.0, -p.YC_Pa, 0.0, 0.0, 0.0], 3),
+            ([0.0, 0.0, 0.0, 0.0, p.ST_Pa, 0.0], 2),
+        ];
+        for (s, k) in cases {
+            let r = h.failure_indices(&s);
+            assert!((r[k] - 1.0).abs() < 1e-12, "{s:?}: {r:?}");
+            // homogeneous of degree one
+            let half = s.map(|v| 0.5 * v);
+            assert!((h.failure_indices(&half)[k] - 0.5).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn elastic_below_onset() {
+        let p = PlyMaterial::im7_8552();
+        let h = HashinPly::new(&p, 0.5e-3).unwrap();
+        let mut st = PlyState::default();
+        let eps = [1e-3, -2e-4, 1e-4, 5e-4, 0.0, 1e-4];
+        let s = h.stress_ply(&eps, &mut st);
+        assert_eq!(st.d, [0.0; 4]);
+        assert_eq!(st.dissipated, 0.0);
+        assert!(st.r.iter().all(|&r| r > 0.0 || r == 0.0) && st.r[0] < 1.0);
+        let c = p.stiffness();
+        let e = eng(&eps);
+        let want = crate::ply::mat_vec(&c, &e);
+        for k in 0..6 {
+            assert!((s[k] - want[k]).abs() < 1e-6 * want[0].abs());
+        }
+    }
+
+    #[test]
+    fn large_elements_get_the_bazant_oh_strength() {
+        let p = PlyMaterial::im7_8552();
+        // matrix tension: 2 G E / YT^2 = 1.30 mm; a 2 mm element is too large
+        let lmax = 2.0 * p.G_mt_Jpm2 * p.E2_Pa / (p.YT_Pa * p.YT_Pa);
+        let h = HashinPly::new(&p, 2e-3).unwrap();
+        let k = h.strength_factors()[2];
+        assert!((k - (lmax / 2e-3).sqrt()).abs() < 1e-12, "{k}");
+        assert_eq!(h.strength_factors()[0], 1.0);
+        assert!(HashinPly::new(&p, 0.0).is_err());
+    }
+}
