@@ -34,12 +34,14 @@
 //! linear softening whose area is the mode's fracture energy per unit
 //! volume of the element band, `G_I / L_c`. Under the mode's uniaxial
 //! stress, `sigma = X (eps_f - eps)/(eps_f - eps_0)` with `eps_0 = X/E`,
-//! `eps_f = 2 G_I/(X L_c)`; in terms of the failure index `r = E eps / X`
-//! that is `d(r) = r_f (r - 1) / (r (r_f - 1))`, `r_f = 2 G_I E/(X^2
-//! L_c)` (E = E1 for the fibre modes, E2 for the matrix modes). The
-//! history variable is the largest `r` reached (damage never heals).
+//! `eps_f = 2 G_I/(X L_c)`, i.e. `d = eps_f (eps - eps_0) / (eps (eps_f -
+//! eps_0))`. In general states the strain is the mode's equivalent strain
+//! (Lapczyk & Hurtado eqs. 10-13, see [`HashinPly::stress_ply`]), so the
+//! damage depends on the strain alone once the mode has initiated (no
+//! iteration between damage and effective stress). The history variable
+//! is the largest equivalent strain reached (damage never heals).
 //!
-//! When an element is so large that `r_f <= 1` (`L_c >= 2 G E / X^2`, the
+//! When an element is so large that `r_f = 2 G E / (X^2 L_c) <= 1` (`L_c >= 2 G E / X^2`, the
 //! softening branch would snap back), the mode's strength is reduced to
 //! `X_eff = sqrt(2 G E / L_c)` with an immediate drop, which still
 //! dissipates `G / L_c` (Bazant & Oh 1983, section "large elements");
@@ -51,9 +53,12 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check_open, Result};
 use crate::ply::{eng, invert_orthotropic, Mat6, PlyMaterial, Rotation};
 
-/// Largest damage of a mode (a fully cracked ply keeps `1 - D_MAX` of its
-/// stiffness so the element stays well posed).
-pub const D_MAX: f64 = 0.999;
+/// Largest damage of a mode: a fully cracked ply keeps `1 - D_MAX` of its
+/// stiffness so the compliance stays invertible. The energy that residual
+/// stiffness keeps stored at the end of softening is a fraction of about
+/// `(1 - D_MAX) r_f` of the fracture energy (`r_f` up to ~100 for the
+/// fibre modes), hence the small value.
+pub const D_MAX: f64 = 1.0 - 1e-6;
 
 /// The four Hashin failure modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -87,12 +92,22 @@ impl Mode {
 /// History of one material point.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlyState {
-    /// Largest failure index reached per mode ([`Mode`] order).
+    /// Largest failure index reached per mode ([`Mode`] order), up to onset.
     pub r: [f64; 4],
+    /// Equivalent strain of each mode at its onset (0 before onset).
+    pub eps0: [f64; 4],
+    /// Equivalent strain at which each mode is fully damaged.
+    pub eps_f: [f64; 4],
+    /// Largest equivalent strain reached since onset.
+    pub eps_max: [f64; 4],
     /// Damage per mode, 0 (intact) to [`D_MAX`].
     pub d: [f64; 4],
     /// Energy dissipated by damage (J/m^3).
     pub dissipated: f64,
+    /// Engineering strain and stress (ply frame) of the previous call, for
+    /// the dissipation increment.
+    pub eps_prev: [f64; 6],
+    pub sig_prev: [f64; 6],
 }
 
 impl PlyState {
@@ -113,6 +128,7 @@ pub struct HashinPly {
     yc: f64,
     sl: f64,
     st: f64,
+    g: [f64; 4],
     rf: [f64; 4],
     kappa: [f64; 4],
     lc: f64,
@@ -152,6 +168,7 @@ impl HashinPly {
             yc: ply.YC_Pa,
             sl: ply.SL_Pa,
             st: ply.ST_Pa,
+            g: [ply.G_ft_Jpm2, ply.G_fc_Jpm2, ply.G_mt_Jpm2, ply.G_mc_Jpm2],
             rf,
             kappa,
             lc,
@@ -169,7 +186,8 @@ impl HashinPly {
         self.kappa
     }
 
-    /// `r_f = eps_f / eps_0` per mode (1 for an immediate drop).
+    /// `r_f = eps_f / eps_0` per mode under the mode's uniaxial stress (1
+    /// for an immediate drop).
     pub fn softening_ratios(&self) -> [f64; 4] {
         self.rf
     }
@@ -205,16 +223,6 @@ impl HashinPly {
         r
     }
 
-    fn damage_of(&self, k: usize, r: f64) -> f64 {
-        if r <= 1.0 {
-            0.0
-        } else if self.rf[k] <= 1.0 {
-            D_MAX
-        } else {
-            (self.rf[k] * (r - 1.0) / (r * (self.rf[k] - 1.0))).min(D_MAX)
-        }
-    }
-
     /// Active `(df, dm, ds)` for the sign of the effective stress.
     #[inline]
     fn active(d: &[f64; 4], fibre_tension: bool, matrix_tension: bool) -> (f64, f64, f64) {
@@ -241,53 +249,101 @@ impl HashinPly {
 
     /// Stress (tensor, ply frame) of the ply-frame tensor strain `eps`,
     /// updating the history `st`.
+    ///
+    /// Onset of a mode: its failure index of the effective stress reaches
+    /// 1 (times the strength factor). From then on its damage follows the
+    /// mode's equivalent strain alone (Lapczyk & Hurtado 2007 eqs. 10-13,
+    /// with strains in place of displacements `delta = L_c eps`):
+    /// `d = eps_f (eps - eps_0) / (eps (eps_f - eps_0))`, `eps_f = 2 G /
+    /// (sigma_eq,0 L_c)`, where `eps_0`, `sigma_eq,0` are the equivalent
+    /// strain and stress at onset: fibre tension `eps_eq = sqrt(<e11>^2 +
+    /// g12^2 + g31^2)`, fibre compression `<-e11>`, matrix tension
+    /// `sqrt(<e22>^2 + <e33>^2 + g12^2 + g23^2 + g31^2)`, matrix
+    /// compression the same with `<-e22>`, `<-e33>`; `sigma_eq = (sum of
+    /// the matching sigma e products) / eps_eq`. Under the mode's uniaxial
+    /// stress this is exactly the linear softening of area `G / L_c`.
     pub fn stress_ply(&self, eps: &Sym, st: &mut PlyState) -> Sym {
         let e = eng(eps);
-        let c_old = if st.d == [0.0; 4] {
-            self.c0
-        } else {
-            // sign of the effective stress from the undamaged response
-            let s0 = orth_mul(&self.c0, &e);
-            let (df, dm, ds) = Self::active(&st.d, s0[0] >= 0.0, s0[1] + s0[2] >= 0.0);
-            self.damaged_stiffness(df, dm, ds)
-        };
-        let sig_old = orth_mul(&c_old, &e);
-        // effective stress s = M sigma (per component: sigma / (1 - d))
         let s0 = orth_mul(&self.c0, &e);
-        let (df, dm, ds) = Self::active(&st.d, s0[0] >= 0.0, s0[1] + s0[2] >= 0.0);
-        let eff = [
-            sig_old[0] / (1.0 - df),
-            sig_old[1] / (1.0 - dm),
-            sig_old[2] / (1.0 - dm),
-            sig_old[3] / (1.0 - ds),
-            sig_old[4] / (1.0 - ds),
-            sig_old[5] / (1.0 - ds),
-        ];
-        let r_now = self.failure_indices(&eff);
+        let (ft, mt) = (s0[0] >= 0.0, s0[1] + s0[2] >= 0.0);
+        let (df, dm, ds) = Self::active(&st.d, ft, mt);
+        let sig_old = if st.d == [0.0; 4] {
+            s0
+        } else {
+            orth_mul(&self.damaged_stiffness(df, dm, ds), &e)
+        };
         let mut changed = false;
+        // onset of the modes not yet initiated, on the effective stress
+        if st.eps0.contains(&0.0) {
+            let eff = [
+                sig_old[0] / (1.0 - df),
+                sig_old[1] / (1.0 - dm),
+                sig_old[2] / (1.0 - dm),
+                sig_old[3] / (1.0 - ds),
+                sig_old[4] / (1.0 - ds),
+                sig_old[5] / (1.0 - ds),
+            ];
+            let r_now = self.failure_indices(&eff);
+            for k in 0..4 {
+                if st.eps0[k] > 0.0 {
+                    continue;
+                }
+                let r = r_now[k] / self.kappa[k];
+                st.r[k] = st.r[k].max(r);
+                if r >= 1.0 {
+                    let (eq, seq) = equivalent(k, &e, &sig_old);
+                    if eq > 0.0 {
+                        st.eps0[k] = eq;
+                        st.eps_max[k] = eq;
+                        let ef = 2.0 * self.g[k] / (seq.max(f64::MIN_POSITIVE) * self.lc);
+                        // an element too large for the energy (ef <= eps0):
+                        // immediate drop (Bazant & Oh)
+                        st.eps_f[k] = ef.max(eq);
+                        changed = true;
+                    }
+                }
+            }
+        }
+        // damage evolution of the initiated modes
         for k in 0..4 {
-            let r = r_now[k] / self.kappa[k];
-            if r > st.r[k] {
-                st.r[k] = r;
-                let d = self.damage_of(k, r);
+            if st.eps0[k] == 0.0 {
+                continue;
+            }
+            let (eq, _) = equivalent(k, &e, &sig_old);
+            if eq > st.eps_max[k] || changed {
+                st.eps_max[k] = st.eps_max[k].max(eq);
+                let (e0, ef, em) = (st.eps0[k], st.eps_f[k], st.eps_max[k]);
+                let d = if ef <= e0 * (1.0 + 1e-12) {
+                    D_MAX
+                } else {
+                    (ef * (em - e0) / (em * (ef - e0))).clamp(0.0, D_MAX)
+                };
                 if d > st.d[k] {
                     st.d[k] = d;
                     changed = true;
                 }
             }
         }
-        if !changed {
-            return sig_old;
+        let sig = if changed {
+            let (df, dm, ds) = Self::active(&st.d, ft, mt);
+            orth_mul(&self.damaged_stiffness(df, dm, ds), &e)
+        } else {
+            sig_old
+        };
+        if st.d != [0.0; 4] {
+            // dissipation = trapezoidal work - change of stored energy:
+            // 1/2 (s_p + s).(e - e_p) - (1/2 s.e - 1/2 s_p.e_p)
+            //   = 1/2 (s_p.e - s.e_p); zero while the stiffness is constant.
+            // This is the complement of the central-difference work of the
+            // element's internal forces, so the FE energy balance closes.
+            let mut w = 0.0;
+            for k in 0..6 {
+                w += st.sig_prev[k] * e[k] - sig[k] * st.eps_prev[k];
+            }
+            st.dissipated += 0.5 * w;
         }
-        let (df, dm, ds) = Self::active(&st.d, s0[0] >= 0.0, s0[1] + s0[2] >= 0.0);
-        let sig = orth_mul(&self.damaged_stiffness(df, dm, ds), &e);
-        // energy released by the stiffness drop at this strain:
-        // psi(eps, d_old) - psi(eps, d_new) = 1/2 e.(sigma_old - sigma_new)
-        let mut w = 0.0;
-        for k in 0..6 {
-            w += e[k] * (sig_old[k] - sig[k]);
-        }
-        st.dissipated += 0.5 * w.max(0.0);
+        st.eps_prev = e;
+        st.sig_prev = sig;
         sig
     }
 
@@ -296,6 +352,34 @@ impl HashinPly {
     #[inline]
     pub fn stress_laminate(&self, rot: &Rotation, eps: &Sym, st: &mut PlyState) -> Sym {
         rot.to_laminate(&self.stress_ply(&rot.to_ply(eps), st))
+    }
+}
+
+/// Equivalent strain and stress of mode `k` (see [`HashinPly::stress_ply`]),
+/// engineering strain `e`, stress `s`.
+#[inline]
+fn equivalent(k: usize, e: &[f64; 6], s: &Sym) -> (f64, f64) {
+    let pos = |x: f64| x.max(0.0);
+    let (num, sq) = match k {
+        0 => (
+            pos(s[0]) * pos(e[0]) + s[3] * e[3] + s[5] * e[5],
+            pos(e[0]).powi(2) + e[3] * e[3] + e[5] * e[5],
+        ),
+        1 => (pos(-s[0]) * pos(-e[0]), pos(-e[0]).powi(2)),
+        2 => (
+            pos(s[1]) * pos(e[1]) + pos(s[2]) * pos(e[2]) + s[3] * e[3] + s[4] * e[4] + s[5] * e[5],
+            pos(e[1]).powi(2) + pos(e[2]).powi(2) + e[3] * e[3] + e[4] * e[4] + e[5] * e[5],
+        ),
+        _ => (
+            pos(-s[1]) * pos(-e[1]) + pos(-s[2]) * pos(-e[2]) + s[3] * e[3] + s[4] * e[4] + s[5] * e[5],
+            pos(-e[1]).powi(2) + pos(-e[2]).powi(2) + e[3] * e[3] + e[4] * e[4] + e[5] * e[5],
+        ),
+    };
+    let eq = sq.sqrt();
+    if eq > 0.0 {
+        (eq, num / eq)
+    } else {
+        (0.0, 0.0)
     }
 }
 
