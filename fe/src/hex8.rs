@@ -331,6 +331,60 @@ pub fn internal_forces<M: Material>(
     u: &[[f64; 8]; 3],
     f: &mut [f64; 24],
 ) -> ElementEval {
+    let kh = 0.125 * k_hg;
+    internal_forces_with(g, mat, state, u, f, |q, kq| {
+        let mut qq = 0.0;
+        for al in 0..4 {
+            for i in 0..3 {
+                kq[al][i] = kh * q[al][i];
+                qq += q[al][i] * q[al][i];
+            }
+        }
+        0.5 * k_hg * qq
+    })
+}
+
+/// [`internal_forces`] with a full hourglass stiffness matrix `K` on the
+/// 12 generalised hourglass displacements `q_ai` (index `3 a + i`): the
+/// hourglass forces are `f_iI += gamma_aI (K q)_ai` and the hourglass
+/// energy `q.K.q / 2` (see [`crate::hourglass`]).
+#[inline(always)]
+pub fn internal_forces_matrix<M: Material>(
+    g: &HexGeometry,
+    k: &crate::hourglass::HgMatrix,
+    mat: &M,
+    state: &mut M::State,
+    u: &[[f64; 8]; 3],
+    f: &mut [f64; 24],
+) -> ElementEval {
+    internal_forces_with(g, mat, state, u, f, |q, kq| {
+        let mut e = 0.0;
+        for al in 0..4 {
+            for i in 0..3 {
+                let row = &k[3 * al + i];
+                let mut acc = 0.0;
+                for be in 0..4 {
+                    acc += row[3 * be] * q[be][0] + row[3 * be + 1] * q[be][1] + row[3 * be + 2] * q[be][2];
+                }
+                kq[al][i] = 0.125 * acc;
+                e += acc * q[al][i];
+            }
+        }
+        0.5 * e
+    })
+}
+
+/// The element kernel with the hourglass law `hg(q, kq) -> energy`, which
+/// fills `kq` with one eighth of the generalised hourglass forces.
+#[inline(always)]
+fn internal_forces_with<M: Material>(
+    g: &HexGeometry,
+    mat: &M,
+    state: &mut M::State,
+    u: &[[f64; 8]; 3],
+    f: &mut [f64; 24],
+    hg: impl Fn(&[[f64; 3]; 4], &mut [[f64; 3]; 4]) -> f64,
+) -> ElementEval {
     let mut h = [[0.0; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {
@@ -350,29 +404,21 @@ pub fn internal_forces<M: Material>(
     // k gamma_aI q_ai = (k/8) (h_aI q_ai - B_jI hx_aj q_ai), whose second
     // part joins the stress term. Same operator, fewer operations.
     let mut q = [[0.0; 3]; 4];
-    let mut qq = 0.0;
     for al in 0..4 {
         for i in 0..3 {
-            let x = 0.125
+            q[al][i] = 0.125
                 * (dot8(&HG[al], &u[i])
                     - (g.hx[al][0] * h[i][0] + g.hx[al][1] * h[i][1] + g.hx[al][2] * h[i][2]));
-            q[al][i] = x;
-            qq += x * x;
         }
     }
-    let kh = 0.125 * k_hg;
+    let mut kq = [[0.0; 3]; 4];
+    let hourglass_energy = hg(&q, &mut kq);
     // V sigma (full 3x3) minus the hourglass part along B
     let mut sv = [
         [v * s[0], v * s[3], v * s[5]],
         [v * s[3], v * s[1], v * s[4]],
         [v * s[5], v * s[4], v * s[2]],
     ];
-    let mut kq = [[0.0; 3]; 4];
-    for al in 0..4 {
-        for i in 0..3 {
-            kq[al][i] = kh * q[al][i];
-        }
-    }
     for i in 0..3 {
         for j in 0..3 {
             sv[i][j] -= kq[0][i] * g.hx[0][j]
@@ -401,7 +447,7 @@ pub fn internal_forces<M: Material>(
             + 2.0 * (s[3] * eps[3] + s[4] * eps[4] + s[5] * eps[5]));
     ElementEval {
         strain_energy: se,
-        hourglass_energy: 0.5 * k_hg * qq,
+        hourglass_energy,
         jacobian_ratio: jr,
     }
 }

@@ -6,6 +6,8 @@
 //! - [`hex8`]: the 8-node hexahedron with one-point (uniform-strain)
 //!   integration and Flanagan-Belytschko (1981) hourglass control, the
 //!   analogue of Abaqus C3D8R;
+//! - [`hourglass`]: the physical (incompatible-mode) hourglass stiffness
+//!   for flat or anisotropic elements (plies), an alternative to FB's;
 //! - [`material`]: the small-strain [`material::Material`] trait (with a
 //!   per-element history state) and isotropic linear elasticity;
 //! - [`mesh`]: the [`mesh::Mesh`] type, a structured block generator,
@@ -21,6 +23,7 @@
 
 pub mod error;
 pub mod hex8;
+pub mod hourglass;
 pub mod material;
 pub mod mesh;
 pub mod solver;

@@ -45,7 +45,8 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{FeError, Result};
-use crate::hex8::{internal_forces, HexGeometry};
+use crate::hex8::{internal_forces, internal_forces_matrix, HexGeometry};
+use crate::hourglass::HgMatrix;
 use crate::material::Material;
 use crate::mesh::{Layers, Mesh};
 
@@ -126,6 +127,9 @@ pub struct ExplicitSolid<M: Material> {
     mat_of: Vec<u16>,
     /// Hourglass stiffness per (material, geometry class): `k_hg[m * ncls + c]`.
     k_hg: Vec<f64>,
+    /// Full hourglass stiffness per (material, geometry class), replacing
+    /// `k_hg` when set ([`ExplicitSolid::set_hourglass_matrices`]).
+    k_mat: Option<Vec<HgMatrix>>,
     ncls: usize,
     mass: Vec<f64>,
     inv_mass: Vec<f64>,
@@ -292,6 +296,7 @@ impl<M: Material> ExplicitSolid<M> {
             materials,
             mat_of,
             k_hg,
+            k_mat: None,
             ncls,
             inv_mass,
             damp: vec![0.0; 3 * nn],
@@ -324,6 +329,32 @@ impl<M: Material> ExplicitSolid<M> {
         };
         solid.refresh()?;
         Ok(solid)
+    }
+
+    /// Replace the Flanagan-Belytschko hourglass stiffness by full 12 x 12
+    /// matrices on the generalised hourglass displacements, one per
+    /// (material, geometry class), index `m * classes + c` (e.g. the
+    /// physical stiffness of [`crate::hourglass::enhanced_hourglass_stiffness`]).
+    /// The stable step is unchanged: a physical hourglass stiffness is below
+    /// the fully integrated element's.
+    pub fn set_hourglass_matrices(&mut self, k: Vec<HgMatrix>) -> Result<()> {
+        if k.len() != self.materials.len() * self.ncls {
+            return Err(FeError::Input(format!(
+                "hourglass matrices: {} given, expected materials x classes = {}",
+                k.len(),
+                self.materials.len() * self.ncls
+            )));
+        }
+        if k.iter().flatten().flatten().any(|v| !v.is_finite()) {
+            return Err(FeError::Input("hourglass matrices: non-finite entry".into()));
+        }
+        self.k_mat = Some(k);
+        self.refresh()
+    }
+
+    /// Number of geometry classes.
+    pub fn class_count(&self) -> usize {
+        self.ncls
     }
 
     /// Constrain degree of freedom `dir` (0 x, 1 y, 2 z) of `node` to zero
@@ -411,6 +442,7 @@ impl<M: Material> ExplicitSolid<M> {
         let u = &self.st.u;
         let geo = &self.geo;
         let khg = &self.k_hg;
+        let kmat = self.k_mat.as_deref();
         let mats = &self.materials;
         let mat_of = &self.mat_of;
         let ncls = self.ncls;
@@ -439,14 +471,24 @@ impl<M: Material> ExplicitSolid<M> {
                         } else {
                             mat_of[e] as usize
                         };
-                        let r = internal_forces(
-                            &geo[cl],
-                            khg[m * ncls + cl],
-                            &mats[m],
-                            &mut sc[k],
-                            &ue,
-                            &mut f,
-                        );
+                        let r = match kmat {
+                            None => internal_forces(
+                                &geo[cl],
+                                khg[m * ncls + cl],
+                                &mats[m],
+                                &mut sc[k],
+                                &ue,
+                                &mut f,
+                            ),
+                            Some(km) => internal_forces_matrix(
+                                &geo[cl],
+                                &km[m * ncls + cl],
+                                &mats[m],
+                                &mut sc[k],
+                                &ue,
+                                &mut f,
+                            ),
+                        };
                         ec[k] = [r.strain_energy, r.hourglass_energy];
                         good &= r.jacobian_ratio > 0.0 && r.strain_energy.is_finite();
                         for a in 0..8 {
@@ -471,6 +513,7 @@ impl<M: Material> ExplicitSolid<M> {
         let u = &self.st.u;
         let geo = &self.geo;
         let khg = &self.k_hg;
+        let kmat = self.k_mat.as_deref();
         let mats = &self.materials;
         let mat_of = &self.mat_of;
         let ncls = self.ncls;
@@ -498,7 +541,10 @@ impl<M: Material> ExplicitSolid<M> {
                         mat_of[e] as usize
                     };
                     let f: &mut [f64; 24] = f.try_into().expect("chunks of 24");
-                    let r = internal_forces(&geo[cl], khg[m * ncls + cl], &mats[m], s, &ue, f);
+                    let r = match kmat {
+                        None => internal_forces(&geo[cl], khg[m * ncls + cl], &mats[m], s, &ue, f),
+                        Some(km) => internal_forces_matrix(&geo[cl], &km[m * ncls + cl], &mats[m], s, &ue, f),
+                    };
                     *en = [r.strain_energy, r.hourglass_energy];
                     good &= r.jacobian_ratio > 0.0 && r.strain_energy.is_finite();
                 }
@@ -540,7 +586,17 @@ impl<M: Material> ExplicitSolid<M> {
             let mut f = [0.0; 24];
             let mut s = self.st.material[e];
             let m = &self.materials[self.mat_index(e)];
-            let r = internal_forces(&self.geo[cl], self.k_of(e), m, &mut s, &ue, &mut f);
+            let r = match &self.k_mat {
+                None => internal_forces(&self.geo[cl], self.k_of(e), m, &mut s, &ue, &mut f),
+                Some(km) => internal_forces_matrix(
+                    &self.geo[cl],
+                    &km[self.mat_index(e) * self.ncls + cl],
+                    m,
+                    &mut s,
+                    &ue,
+                    &mut f,
+                ),
+            };
             if !(r.jacobian_ratio > 0.0 && r.strain_energy.is_finite()) {
                 msg = format!(
                     "element {e}: volume ratio det(I + grad u) = {:.3e}, strain energy = {:.3e} J",

@@ -11,18 +11,24 @@
 //! - [`hashin`]: the intralaminar damage model, Hashin (1980) criteria per
 //!   mode with energy-regularised linear softening (crack band, Bazant & Oh
 //!   1983; Lapczyk & Hurtado 2007);
+//! - [`element`], [`plate`]: the plate in explicit FE on the shared `fe`
+//!   crate (the bar's element, mass and integration code);
 //! - [`delamination`]: the quadratic interlaminar-stress onset criterion
 //!   at each ply interface (Brewer & Lagace 1988).
 
 pub mod clt;
 pub mod delamination;
+pub mod element;
 pub mod error;
 pub mod hashin;
 pub mod layup;
+pub mod plate;
 pub mod ply;
 
 pub use clt::Abd;
 pub use error::{PlateError, Result};
 pub use hashin::{HashinPly, Mode, PlyState};
 pub use layup::Layup;
+pub use element::PlyElement;
+pub use plate::{Edges, Plate, PlateParams, PlateState};
 pub use ply::{PlyMaterial, Rotation};

@@ -1,0 +1,751 @@
+//! The composite plate: a flat rectangular laminate of solid hexahedra
+//! (`fe::Mesh::block`, `elements_per_ply` element layers per ply), each
+//! ply an orthotropic [`PlyElement`] rotated to its angle, on the shared
+//! explicit solver `fe::ExplicitSolid` (lumped mass, central differences
+//! with the stable step, Flanagan-Belytschko hourglass control).
+//!
+//! Frame (docs/interface.md): the top skin is the plane `z = 0` (outward
+//! normal `+z`), the laminate fills `-h <= z <= 0`, centred on the z axis.
+//! The first ply of the layup is the top one. Edges: the four edge faces
+//! have `u_z = 0` and zero tangential displacement (simply supported; they
+//! rotate freely about the edge) or all displacements zero (clamped).
+//! With `quarter = true` only the quadrant `x, y >= 0` is modelled with
+//! symmetry planes `u_x = 0` at `x = 0` and `u_y = 0` at `y = 0` (valid for
+//! a laminate and a load symmetric about both planes, e.g. cross-ply under
+//! pressure): a cheaper model for the verification tests.
+
+use fe::{plane_face, Energies, ExplicitSolid, Face, Material, Mesh, SolidParams, SolidState};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::delamination;
+use crate::element::PlyElement;
+use crate::error::{PlateError, Result};
+use crate::hashin::{Mode, PlyState};
+use crate::layup::Layup;
+use crate::ply::PlyMaterial;
+
+/// Edge support of the plate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Edges {
+    Clamped,
+    SimplySupported,
+}
+
+impl Edges {
+    /// Parse `"clamped"` / `"simply-supported"`.
+    pub fn parse(s: &str) -> Result<Self> {
+        match s.trim() {
+            "clamped" => Ok(Edges::Clamped),
+            "simply-supported" => Ok(Edges::SimplySupported),
+            other => Err(PlateError::range(
+                "plate.edges",
+                format!("\"{other}\""),
+                "\"clamped\" or \"simply-supported\"",
+            )),
+        }
+    }
+
+    /// The parameter text.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Edges::Clamped => "clamped",
+            Edges::SimplySupported => "simply-supported",
+        }
+    }
+}
+
+/// Everything that defines a plate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlateParams {
+    /// Plate length along x (m).
+    pub length_x_m: f64,
+    /// Plate length along y (m).
+    pub length_y_m: f64,
+    /// Thickness of one ply (m).
+    pub ply_thickness_m: f64,
+    /// Stacking sequence, top ply first (see [`Layup::parse`]).
+    pub layup_deg: String,
+    /// Edge support.
+    pub edges: Edges,
+    /// The ply material.
+    pub ply: PlyMaterial,
+    /// Elements along x and y (even, so that a node sits at the centre).
+    pub elements_x: usize,
+    pub elements_y: usize,
+    /// Element layers per ply (>= 1).
+    pub elements_per_ply: usize,
+    /// Hourglass control: `true` the physical (incompatible-mode)
+    /// stiffness of `fe::hourglass` from each ply's stiffness (exact
+    /// bending of the flat ply elements); `false` Flanagan-Belytschko with
+    /// `hourglass_coefficient` (locks in bending for flat elements).
+    pub physical_hourglass: bool,
+    /// Flanagan-Belytschko hourglass coefficient (when not physical).
+    pub hourglass_coefficient: f64,
+    /// Safety factor on the stable step.
+    pub dt_safety: f64,
+    /// Hashin damage on (false: linear elastic plies).
+    pub damage: bool,
+    /// Model the quadrant `x, y >= 0` with symmetry planes.
+    pub quarter: bool,
+}
+
+impl Default for PlateParams {
+    /// A 150 x 100 mm quasi-isotropic IM7/8552 panel, 8 plies of 0.5 mm
+    /// (4 mm), simply supported, 2.5 mm elements in plane.
+    fn default() -> Self {
+        PlateParams {
+            length_x_m: 0.15,
+            length_y_m: 0.10,
+            ply_thickness_m: 0.5e-3,
+            layup_deg: "45,0,-45,90,90,-45,0,45".into(),
+            edges: Edges::SimplySupported,
+            ply: PlyMaterial::im7_8552(),
+            elements_x: 60,
+            elements_y: 40,
+            elements_per_ply: 1,
+            physical_hourglass: true,
+            hourglass_coefficient: 0.05,
+            dt_safety: 0.9,
+            damage: true,
+            quarter: false,
+        }
+    }
+}
+
+/// Allowed ranges of the plate parameters.
+pub mod ranges {
+    pub const LENGTH_M: (f64, f64) = (1e-3, 10.0);
+    pub const PLY_THICKNESS_M: (f64, f64) = (1e-6, 0.1);
+    pub const ELEMENTS: (usize, usize) = (2, 2000);
+    pub const ELEMENTS_PER_PLY: (usize, usize) = (1, 16);
+    pub const HOURGLASS: (f64, f64) = (0.0, 1.0);
+    pub const DT_SAFETY: (f64, f64) = (0.05, 1.0);
+}
+
+impl PlateParams {
+    /// Check every parameter; returns the parsed layup.
+    pub fn validate(&self) -> Result<Layup> {
+        let f = |name: &str, v: f64, (lo, hi): (f64, f64), unit: &str| {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(PlateError::range(name, v, &format!("[{lo:e}, {hi:e}] {unit}")))
+            }
+        };
+        f("plate.length_x_m", self.length_x_m, ranges::LENGTH_M, "m")?;
+        f("plate.length_y_m", self.length_y_m, ranges::LENGTH_M, "m")?;
+        f(
+            "plate.ply_thickness_m",
+            self.ply_thickness_m,
+            ranges::PLY_THICKNESS_M,
+            "m",
+        )?;
+        let (lo, hi) = ranges::ELEMENTS;
+        for (name, n) in [
+            ("plate.elements_x", self.elements_x),
+            ("plate.elements_y", self.elements_y),
+        ] {
+            if !(lo..=hi).contains(&n) || n % 2 != 0 {
+                return Err(PlateError::range(
+                    name,
+                    n,
+                    &format!("an even number in {lo}..={hi} (a node at the centre)"),
+                ));
+            }
+        }
+        let (lo, hi) = ranges::ELEMENTS_PER_PLY;
+        if !(lo..=hi).contains(&self.elements_per_ply) {
+            return Err(PlateError::range(
+                "plate.elements_per_ply",
+                self.elements_per_ply,
+                &format!("{lo}..={hi}"),
+            ));
+        }
+        f(
+            "plate.hourglass_coefficient",
+            self.hourglass_coefficient,
+            ranges::HOURGLASS,
+            "",
+        )?;
+        if !(self.dt_safety > ranges::DT_SAFETY.0 && self.dt_safety <= ranges::DT_SAFETY.1) {
+            return Err(PlateError::range("plate.dt_safety", self.dt_safety, "(0.05, 1]"));
+        }
+        self.ply.validate()?;
+        Layup::parse(&self.layup_deg)
+    }
+
+    /// Total thickness (m).
+    pub fn thickness(&self, layup: &Layup) -> f64 {
+        layup.len() as f64 * self.ply_thickness_m
+    }
+}
+
+/// The dynamic state of a plate (for FMU state save/restore).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlateState {
+    pub solid: SolidState<PlyState>,
+    pub surface_f: Vec<f64>,
+    pub load: f64,
+    pub reaction_impulse: [f64; 3],
+    pub reaction_prev: [f64; 3],
+    pub delaminated: Vec<bool>,
+    pub first_damage: Option<[f64; 2]>,
+    pub first_delamination: Option<[f64; 2]>,
+}
+
+/// The composite plate.
+#[derive(Debug)]
+pub struct Plate {
+    params: PlateParams,
+    layup: Layup,
+    solid: ExplicitSolid<PlyElement>,
+    face: Face,
+    surface_x0: Vec<f64>,
+    surface_f: Vec<f64>,
+    load: f64,
+    /// Constrained degrees of freedom (3 node + dir), ascending.
+    fixed: Vec<u32>,
+    reaction_impulse: [f64; 3],
+    reaction_prev: [f64; 3],
+    /// Node of the bottom (back) face at the plate centre.
+    center_bottom: u32,
+    /// Node of the top face at the centre.
+    center_top: u32,
+    nx: usize,
+    ny: usize,
+    cell_area: f64,
+    /// Delamination onset per interface and in-plane cell.
+    delaminated: Vec<bool>,
+    first_damage: Option<[f64; 2]>,
+    first_delamination: Option<[f64; 2]>,
+}
+
+impl Plate {
+    /// Build the plate from its parameters.
+    pub fn new(params: PlateParams) -> Result<Plate> {
+        let layup = params.validate()?;
+        let h = params.thickness(&layup);
+        let (nx, ny) = (params.elements_x, params.elements_y);
+        let nplies = layup.len();
+        let nz = nplies * params.elements_per_ply;
+        let (ox, oy, lx, ly) = if params.quarter {
+            (0.0, 0.0, 0.5 * params.length_x_m, 0.5 * params.length_y_m)
+        } else {
+            (
+                -0.5 * params.length_x_m,
+                -0.5 * params.length_y_m,
+                params.length_x_m,
+                params.length_y_m,
+            )
+        };
+        let mesh = Mesh::block([ox, oy, -h], [lx, ly, h], [nx, ny, nz]);
+        let (dx, dy) = (lx / nx as f64, ly / ny as f64);
+        let lc = (dx * dy).sqrt();
+        let mats = layup
+            .angles_deg
+            .iter()
+            .map(|&a| PlyElement::new(&params.ply, a, lc, params.damage))
+            .collect::<Result<Vec<_>>>()?;
+        let per_layer = nx * ny;
+        let mat_of: Vec<u16> = (0..nz * per_layer)
+            .map(|e| ((e / per_layer) / params.elements_per_ply) as u16)
+            .collect();
+        let face = plane_face(&mesh, true).map_err(|e| PlateError::Input(e.to_string()))?;
+        let mut solid = ExplicitSolid::new(
+            mesh,
+            mats,
+            mat_of,
+            SolidParams {
+                hourglass_coefficient: params.hourglass_coefficient,
+                dt_safety: params.dt_safety,
+            },
+        )
+        .map_err(|e| PlateError::Input(e.to_string()))?;
+        if params.physical_hourglass {
+            let m = solid.mesh();
+            let x: [[f64; 3]; 8] = std::array::from_fn(|a| m.nodes[m.elements[0][a] as usize]);
+            let k = solid
+                .materials()
+                .iter()
+                .map(|mat| fe::hourglass::enhanced_hourglass_stiffness(&x, mat.stiffness()))
+                .collect::<std::result::Result<Vec<_>, String>>()
+                .map_err(PlateError::Input)?;
+            solid
+                .set_hourglass_matrices(k)
+                .map_err(|e| PlateError::Input(e.to_string()))?;
+        }
+        // supports and symmetry planes
+        let sx = nx + 1;
+        let s = sx * (ny + 1);
+        let mut fixed = Vec::new();
+        for k in 0..=nz {
+            for j in 0..=ny {
+                for i in 0..=nx {
+                    let n = (i + sx * j + s * k) as u32;
+                    let mut dirs = [false; 3];
+                    let (lo_x, hi_x, lo_y, hi_y) = (i == 0, i == nx, j == 0, j == ny);
+                    let edge_x = hi_x || (lo_x && !params.quarter);
+                    let edge_y = hi_y || (lo_y && !params.quarter);
+                    if edge_x || edge_y {
+                        match params.edges {
+                            Edges::Clamped => dirs = [true; 3],
+                            Edges::SimplySupported => {
+                                dirs[2] = true;
+                                if edge_x {
+                                    dirs[1] = true;
+                                }
+                                if edge_y {
+                                    dirs[0] = true;
+                                }
+                            }
+                        }
+                    }
+                    if params.quarter {
+                        if lo_x {
+                            dirs[0] = true;
+                        }
+                        if lo_y {
+                            dirs[1] = true;
+                        }
+                    }
+                    for (d, &on) in dirs.iter().enumerate() {
+                        if on {
+                            solid.fix(n, d);
+                            fixed.push(3 * n + d as u32);
+                        }
+                    }
+                }
+            }
+        }
+        solid.set_loaded_nodes(&face.nodes);
+        let (ci, cj) = if params.quarter { (0, 0) } else { (nx / 2, ny / 2) };
+        let center_top = (ci + sx * cj) as u32;
+        let center_bottom = center_top + (s * nz) as u32;
+        let m = solid.mesh();
+        let surface_x0 = face
+            .nodes
+            .iter()
+            .flat_map(|&n| m.nodes[n as usize])
+            .collect();
+        let nf = face.nodes.len();
+        Ok(Plate {
+            delaminated: vec![false; nplies.saturating_sub(1) * per_layer],
+            layup,
+            solid,
+            surface_x0,
+            surface_f: vec![0.0; 3 * nf],
+            load: 0.0,
+            fixed,
+            reaction_impulse: [0.0; 3],
+            reaction_prev: [0.0; 3],
+            center_bottom,
+            center_top,
+            nx,
+            ny,
+            cell_area: dx * dy,
+            first_damage: None,
+            first_delamination: None,
+            face,
+            params,
+        })
+    }
+
+    fn update_external(&mut self) {
+        let a = self.face.area;
+        let fe = self.solid.f_ext_mut();
+        for (k, &n) in self.face.nodes.iter().enumerate() {
+            let n = n as usize;
+            let share = self.face.node_area[k] / a;
+            fe[3 * n] = self.surface_f[3 * k];
+            fe[3 * n + 1] = self.surface_f[3 * k + 1];
+            fe[3 * n + 2] = self.surface_f[3 * k + 2] - self.load * share;
+        }
+    }
+
+    /// Sum over the constrained dofs of the force the supports exert on the
+    /// plate, `R = f_int - f_ext` (zero acceleration there).
+    fn reaction(&self) -> [f64; 3] {
+        let fi = self.solid.internal_forces();
+        let fe = self.solid.f_ext();
+        let mut r = [0.0; 3];
+        for &j in &self.fixed {
+            let j = j as usize;
+            r[j % 3] += fi[j] - fe[j];
+        }
+        r
+    }
+
+    /// Advance to `t_end` in equal sub-steps no longer than the stable
+    /// step; the support reaction impulse is integrated with the
+    /// trapezoidal rule of the central-difference scheme. Then the damage
+    /// read-outs (first damage, delamination onset) are updated.
+    pub fn advance(&mut self, t_end: f64) -> Result<()> {
+        if !t_end.is_finite() {
+            return Err(PlateError::Input(format!("advance to non-finite time {t_end}")));
+        }
+        let span = t_end - self.solid.time();
+        if span <= 0.0 {
+            return Ok(());
+        }
+        let n = (span / self.solid.dt_stable()).ceil().max(1.0) as u64;
+        let dt = span / n as f64;
+        for _ in 0..n {
+            self.solid
+                .substep(dt)
+                .map_err(|e| PlateError::Input(e.to_string()))?;
+            let r = self.reaction();
+            for i in 0..3 {
+                self.reaction_impulse[i] += 0.5 * dt * (r[i] + self.reaction_prev[i]);
+            }
+            self.reaction_prev = r;
+        }
+        self.update_damage_readouts();
+        Ok(())
+    }
+
+    fn update_damage_readouts(&mut self) {
+        let t = self.solid.time();
+        let force = self.interface_force();
+        if self.first_damage.is_none()
+            && self.solid.state().material.iter().any(|s| s.damaged())
+        {
+            self.first_damage = Some([t, force]);
+        }
+        // delamination onset at each interface (Brewer & Lagace 1988)
+        let (nx, ny) = (self.nx, self.ny);
+        let per_layer = nx * ny;
+        let epp = self.params.elements_per_ply;
+        let zt = self.params.ply.ZT_Pa;
+        let zs = self.params.ply.ZS_Pa;
+        let solid = &self.solid;
+        let u = solid.displacements();
+        let mesh = solid.mesh();
+        let states = &solid.state().material;
+        let stress_of = |e: usize| {
+            let conn = &mesh.elements[e];
+            let ue: [[f64; 3]; 8] = std::array::from_fn(|a| {
+                let n = 3 * conn[a] as usize;
+                [u[n], u[n + 1], u[n + 2]]
+            });
+            let eps = solid.element_geometry(e).strain(&ue);
+            solid.element_material(e).peek_stress(&eps, &states[e])
+        };
+        let mut newly = false;
+        self.delaminated
+            .par_chunks_mut(per_layer)
+            .enumerate()
+            .for_each(|(i, cells)| {
+                // interface i between ply i and ply i + 1
+                let above = (i * epp + epp - 1) * per_layer;
+                let below = ((i + 1) * epp) * per_layer;
+                for (c, d) in cells.iter_mut().enumerate() {
+                    if !*d {
+                        let s = delamination::interface_stress(
+                            &stress_of(above + c),
+                            &stress_of(below + c),
+                        );
+                        if delamination::onset_index(&s, zt, zs) >= 1.0 {
+                            *d = true;
+                        }
+                    }
+                }
+            });
+        if self.first_delamination.is_none() && self.delaminated.iter().any(|&d| d) {
+            newly = true;
+        }
+        if newly {
+            self.first_delamination = Some([t, force]);
+        }
+    }
+
+    /// Set the nodal contact forces on the surface (N, 3 per surface node).
+    pub fn set_surface_forces(&mut self, f: &[f64]) -> Result<()> {
+        if f.len() != self.surface_f.len() {
+            return Err(PlateError::Input(format!(
+                "surface.f: {} values, expected {}",
+                f.len(),
+                self.surface_f.len()
+            )));
+        }
+        if let Some(i) = f.iter().position(|x| !x.is_finite()) {
+            return Err(PlateError::Input(format!("surface.f[{i}] is {}", f[i])));
+        }
+        self.surface_f.copy_from_slice(f);
+        self.update_external();
+        Ok(())
+    }
+
+    /// Set the load resultant (N, compressive positive), a uniform
+    /// pressure over the top surface added to the surface forces.
+    pub fn set_load(&mut self, force: f64) -> Result<()> {
+        if !force.is_finite() {
+            return Err(PlateError::Input(format!("load.force_N = {force}")));
+        }
+        self.load = force;
+        self.update_external();
+        Ok(())
+    }
+
+    /// Total compressive force on the surface, `-sum f_z + load` (N).
+    pub fn interface_force(&self) -> f64 {
+        let mut s = 0.0;
+        for k in 0..self.face.nodes.len() {
+            s -= self.surface_f[3 * k + 2];
+        }
+        s + self.load
+    }
+
+    /// Deflection of the back face at the centre (m, positive along -z).
+    pub fn center_deflection(&self) -> f64 {
+        -self.solid.displacements()[3 * self.center_bottom as usize + 2]
+    }
+
+    /// Deflection of the top face at the centre (m, positive along -z).
+    pub fn center_deflection_top(&self) -> f64 {
+        -self.solid.displacements()[3 * self.center_top as usize + 2]
+    }
+
+    /// Momentum of the plate (kg m/s).
+    pub fn momentum(&self) -> [f64; 3] {
+        let v = self.solid.velocities();
+        let m = self.solid.mass();
+        let mut p = [0.0; 3];
+        for (n, &mn) in m.iter().enumerate() {
+            for i in 0..3 {
+                p[i] += mn * v[3 * n + i];
+            }
+        }
+        p
+    }
+
+    /// Impulse the supports have exerted on the plate so far (N s).
+    pub fn reaction_impulse(&self) -> [f64; 3] {
+        self.reaction_impulse
+    }
+
+    /// Energies (J): kinetic, strain, hourglass, external work, damage
+    /// dissipation.
+    pub fn energies(&self) -> Energies {
+        self.solid.energies()
+    }
+
+    /// First time and interface force at which any ply damaged.
+    pub fn first_damage(&self) -> Option<[f64; 2]> {
+        self.first_damage
+    }
+
+    /// First time and interface force of delamination onset.
+    pub fn first_delamination(&self) -> Option<[f64; 2]> {
+        self.first_delamination
+    }
+
+    /// Area (m^2) of each ply (rows) damaged in each Hashin mode
+    /// ([`Mode`] order): in-plane area of the elements with `d > 0`
+    /// (an element counts once per ply even with several element layers).
+    pub fn damaged_area_per_ply(&self) -> Vec<[f64; 4]> {
+        let per_layer = self.nx * self.ny;
+        let epp = self.params.elements_per_ply;
+        let st = &self.solid.state().material;
+        (0..self.layup.len())
+            .map(|p| {
+                let mut a = [0.0; 4];
+                for c in 0..per_layer {
+                    for m in Mode::ALL {
+                        let k = m as usize;
+                        if (0..epp).any(|l| st[((p * epp + l) * per_layer) + c].d[k] > 0.0) {
+                            a[k] += self.cell_area;
+                        }
+                    }
+                }
+                a
+            })
+            .collect()
+    }
+
+    /// Projected damaged area (m^2): in-plane cells where any ply has any
+    /// intralaminar damage (what a C-scan of the panel would show). The
+    /// quarter model reports the full plate's area (x 4).
+    pub fn damaged_area(&self) -> f64 {
+        let per_layer = self.nx * self.ny;
+        let st = &self.solid.state().material;
+        let nz = st.len() / per_layer;
+        let cells = (0..per_layer)
+            .filter(|&c| (0..nz).any(|l| st[l * per_layer + c].damaged()))
+            .count();
+        cells as f64 * self.cell_area * self.symmetry_factor()
+    }
+
+    /// Projected area (m^2) where any interface has reached delamination
+    /// onset (x 4 for the quarter model).
+    pub fn delaminated_area(&self) -> f64 {
+        let per_layer = self.nx * self.ny;
+        let cells = (0..per_layer)
+            .filter(|&c| self.delaminated.chunks(per_layer).any(|l| l[c]))
+            .count();
+        cells as f64 * self.cell_area * self.symmetry_factor()
+    }
+
+    /// Delamination onset flags of interface `i` (between ply `i` and
+    /// `i + 1`), one per in-plane cell, row-major in x.
+    pub fn delamination_map(&self, i: usize) -> &[bool] {
+        let per_layer = self.nx * self.ny;
+        &self.delaminated[i * per_layer..(i + 1) * per_layer]
+    }
+
+    /// Largest damage of any mode in each in-plane cell of ply `p` (row-
+    /// major in x).
+    pub fn damage_map(&self, p: usize) -> Vec<f64> {
+        let per_layer = self.nx * self.ny;
+        let epp = self.params.elements_per_ply;
+        let st = &self.solid.state().material;
+        (0..per_layer)
+            .map(|c| {
+                (0..epp)
+                    .map(|l| {
+                        st[(p * epp + l) * per_layer + c]
+                            .d
+                            .iter()
+                            .fold(0.0_f64, |m, &d| m.max(d))
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    }
+
+    fn symmetry_factor(&self) -> f64 {
+        if self.params.quarter {
+            4.0
+        } else {
+            1.0
+        }
+    }
+
+    /// Surface node count `Nn`.
+    pub fn surface_node_count(&self) -> usize {
+        self.face.nodes.len()
+    }
+
+    /// Facets of the surface (CCW from +z, surface-node indices).
+    pub fn surface_facets(&self) -> &[[u32; 4]] {
+        &self.face.facets
+    }
+
+    /// Current surface node positions into `out` (3 per node).
+    pub fn surface_positions(&self, out: &mut [f64]) {
+        let u = self.solid.displacements();
+        for (k, &n) in self.face.nodes.iter().enumerate() {
+            for i in 0..3 {
+                out[3 * k + i] = self.surface_x0[3 * k + i] + u[3 * n as usize + i];
+            }
+        }
+    }
+
+    /// Current surface node velocities into `out` (3 per node).
+    pub fn surface_velocities(&self, out: &mut [f64]) {
+        let v = self.solid.velocities();
+        for (k, &n) in self.face.nodes.iter().enumerate() {
+            out[3 * k..3 * k + 3].copy_from_slice(&v[3 * n as usize..3 * n as usize + 3]);
+        }
+    }
+
+    /// Add a dashpot `c_per_kg * m_I` to every free degree of freedom
+    /// (mass-proportional damping, for dynamic relaxation to a static
+    /// state in tests).
+    pub fn set_mass_damping(&mut self, c_per_kg: f64) {
+        let m: Vec<f64> = self.solid.mass().to_vec();
+        let fixed: std::collections::HashSet<u32> = self.fixed.iter().copied().collect();
+        for (n, &mn) in m.iter().enumerate() {
+            for d in 0..3 {
+                if !fixed.contains(&(3 * n as u32 + d as u32)) {
+                    self.solid.set_dashpot(n as u32, d, c_per_kg * mn);
+                }
+            }
+        }
+    }
+
+    /// Set the velocity of every free node from its reference position
+    /// (displacements zero), e.g. a mode shape for a free-vibration test.
+    pub fn set_velocity_field(&mut self, v_of: impl Fn([f64; 3]) -> [f64; 3]) -> Result<()> {
+        let nn = self.solid.mesh().nodes.len();
+        let mut v = vec![0.0; 3 * nn];
+        for (n, p) in self.solid.mesh().nodes.iter().enumerate() {
+            v[3 * n..3 * n + 3].copy_from_slice(&v_of(*p));
+        }
+        for &j in &self.fixed {
+            v[j as usize] = 0.0;
+        }
+        let u = vec![0.0; 3 * nn];
+        self.solid
+            .set_motion(&u, &v)
+            .map_err(|e| PlateError::Input(e.to_string()))
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &PlateParams {
+        &self.params
+    }
+    /// The stacking sequence.
+    pub fn layup(&self) -> &Layup {
+        &self.layup
+    }
+    /// The solver.
+    pub fn solid(&self) -> &ExplicitSolid<PlyElement> {
+        &self.solid
+    }
+    /// Current time (s).
+    pub fn time(&self) -> f64 {
+        self.solid.time()
+    }
+    /// Stable step (s).
+    pub fn dt_stable(&self) -> f64 {
+        self.solid.dt_stable()
+    }
+    /// Total mass (kg) of the modelled part.
+    pub fn total_mass(&self) -> f64 {
+        self.solid.total_mass()
+    }
+    /// In-plane cells `(nx, ny)`.
+    pub fn cells(&self) -> (usize, usize) {
+        (self.nx, self.ny)
+    }
+
+    /// The dynamic state.
+    pub fn state(&self) -> PlateState {
+        PlateState {
+            solid: self.solid.state().clone(),
+            surface_f: self.surface_f.clone(),
+            load: self.load,
+            reaction_impulse: self.reaction_impulse,
+            reaction_prev: self.reaction_prev,
+            delaminated: self.delaminated.clone(),
+            first_damage: self.first_damage,
+            first_delamination: self.first_delamination,
+        }
+    }
+
+    /// Restore a state taken from a plate with the same parameters.
+    pub fn set_state(&mut self, st: PlateState) -> Result<()> {
+        if st.surface_f.len() != self.surface_f.len() || st.delaminated.len() != self.delaminated.len() {
+            return Err(PlateError::Input("state of a different plate".into()));
+        }
+        self.solid
+            .set_state(st.solid)
+            .map_err(|e| PlateError::Input(e.to_string()))?;
+        self.surface_f = st.surface_f;
+        self.load = st.load;
+        self.reaction_impulse = st.reaction_impulse;
+        self.reaction_prev = st.reaction_prev;
+        self.delaminated = st.delaminated;
+        self.first_damage = st.first_damage;
+        self.first_delamination = st.first_delamination;
+        self.update_external();
+        Ok(())
+    }
+
+    /// The density of ply 0's material (kg/m^3).
+    pub fn density(&self) -> f64 {
+        self.solid.materials()[0].density()
+    }
+}
