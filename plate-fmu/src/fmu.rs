@@ -1,0 +1,487 @@
+//! `plate.fmu`: the composite plate as an FMI co-simulation unit (model
+//! identifier `plate`), the target side of docs/interface.md exactly as
+//! `sensor.fmu` is.
+//!
+//! String settings: `fmi-export` has no String variables (Real, Integer,
+//! Boolean only), so the stacking sequence, the edge support and the ply
+//! material file are build-time settings in the FMU's
+//! `resources/config.toml` ([`PlateConfig`]: `layup_deg`, `edges`,
+//! `[material]` = the content of the `plate.material` file), as the sensor
+//! does for its structural section divisions; the mesh divisions are there
+//! too (they fix the interface size `Nn`, `Nf`). `hail fmu build` writes it
+//! from the scenario. Everything numeric is an FMI parameter: the plate's
+//! dimensions and the ply constants `ply.*`, which default to the
+//! material's values.
+
+use fmi_export::{FmuModel, Io, ModelError, ModelInfo, VarId, VariableTable};
+use serde::{Deserialize, Serialize};
+
+use crate::error::PlateError;
+use crate::hashin::Mode;
+use crate::layup::Layup;
+use crate::plate::{ranges, Edges, Plate, PlateParams, PlateState};
+use crate::ply::PlyMaterial;
+
+/// Build-time configuration of plate.fmu (`resources/config.toml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlateConfig {
+    /// Stacking sequence, top (impacted) ply first (`plate.layup_deg`).
+    pub layup_deg: String,
+    /// `"clamped"` or `"simply-supported"` (`plate.edges`).
+    pub edges: String,
+    /// The ply material (`plate.material`: the model file's content).
+    pub material: PlyMaterial,
+    /// In-plane elements along x and y (even); `Nn = (nx+1)(ny+1)`.
+    pub elements_x: usize,
+    pub elements_y: usize,
+    /// Element layers per ply.
+    pub elements_per_ply: usize,
+    /// Hashin damage on.
+    pub damage: bool,
+}
+
+impl Default for PlateConfig {
+    fn default() -> Self {
+        let p = PlateParams::default();
+        PlateConfig {
+            layup_deg: p.layup_deg,
+            edges: p.edges.as_str().into(),
+            material: p.ply,
+            elements_x: p.elements_x,
+            elements_y: p.elements_y,
+            elements_per_ply: p.elements_per_ply,
+            damage: p.damage,
+        }
+    }
+}
+
+impl PlateConfig {
+    fn validate(&self) -> Result<(Layup, Edges), PlateError> {
+        let layup = Layup::parse(&self.layup_deg)?;
+        let edges = Edges::parse(&self.edges)?;
+        self.material.validate()?;
+        let p = self.params(&PlateParams::default());
+        p.validate()?;
+        Ok((layup, edges))
+    }
+
+    fn params(&self, base: &PlateParams) -> PlateParams {
+        PlateParams {
+            layup_deg: self.layup_deg.clone(),
+            edges: Edges::parse(&self.edges).unwrap_or(Edges::SimplySupported),
+            ply: self.material.clone(),
+            elements_x: self.elements_x,
+            elements_y: self.elements_y,
+            elements_per_ply: self.elements_per_ply,
+            damage: self.damage,
+            ..base.clone()
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Ids {
+    lx: VarId,
+    ly: VarId,
+    t_ply: VarId,
+    e1: VarId,
+    e2: VarId,
+    g12: VarId,
+    g23: VarId,
+    nu12: VarId,
+    rho: VarId,
+    dt_safety: VarId,
+    surface_f: VarId,
+    load: VarId,
+    facets: VarId,
+    surface_x: VarId,
+    surface_v: VarId,
+    interface_force: VarId,
+    deflection: VarId,
+    damaged: VarId,
+    delaminated: VarId,
+    damaged_ply_mode: VarId,
+    first_damage_t: VarId,
+    first_damage_f: VarId,
+    first_delam_t: VarId,
+    first_delam_f: VarId,
+    momentum: VarId,
+    reaction: VarId,
+    e_kin: VarId,
+    e_strain: VarId,
+    e_hg: VarId,
+    e_dmg: VarId,
+    e_ext: VarId,
+}
+
+const E_RANGE: (f64, f64) = (1e6, 1e13);
+const NU_RANGE: (f64, f64) = (-0.99, 0.99);
+const RHO_RANGE: (f64, f64) = (1.0, 1e5);
+
+fn table(cfg: &PlateConfig) -> (VariableTable, Ids) {
+    let d = PlateParams::default();
+    let m = &cfg.material;
+    let nn = (cfg.elements_x + 1) * (cfg.elements_y + 1);
+    let nf = cfg.elements_x * cfg.elements_y;
+    let nplies = Layup::parse(&cfg.layup_deg).map(|l| l.len()).unwrap_or(1);
+    let mut t = VariableTable::new();
+    let real_par = |t: &mut VariableTable, name: &str, unit: &str, r: (f64, f64), start: f64, doc: &str| {
+        t.real(name)
+            .parameter()
+            .unit(unit)
+            .range(r.0, r.1)
+            .start_real(start)
+            .describe(doc)
+            .id()
+    };
+    let lx = real_par(&mut t, "plate.length_x_m", "m", ranges::LENGTH_M, d.length_x_m, "plate length along x (centred on the impact axis)");
+    let ly = real_par(&mut t, "plate.length_y_m", "m", ranges::LENGTH_M, d.length_y_m, "plate length along y");
+    let t_ply = real_par(&mut t, "plate.ply_thickness_m", "m", ranges::PLY_THICKNESS_M, d.ply_thickness_m, "thickness of one ply (the laminate fills -h <= z <= 0)");
+    let e1 = real_par(&mut t, "ply.E1_Pa", "Pa", E_RANGE, m.E1_Pa, "ply longitudinal modulus (default: the material file's)");
+    let e2 = real_par(&mut t, "ply.E2_Pa", "Pa", E_RANGE, m.E2_Pa, "ply transverse modulus, E3 = E2");
+    let g12 = real_par(&mut t, "ply.G12_Pa", "Pa", E_RANGE, m.G12_Pa, "ply in-plane shear modulus, G13 = G12");
+    let g23 = real_par(&mut t, "ply.G23_Pa", "Pa", E_RANGE, m.G23_Pa, "ply transverse shear modulus");
+    let nu12 = real_par(&mut t, "ply.nu12", "1", NU_RANGE, m.nu12, "ply major Poisson's ratio");
+    let rho = real_par(&mut t, "ply.rho_kgpm3", "kg/m3", RHO_RANGE, m.rho_kgpm3, "ply density");
+    let dt_safety = real_par(&mut t, "plate.dt_safety", "1", ranges::DT_SAFETY, d.dt_safety, "safety factor on the stable time step");
+    let ids = Ids {
+        lx,
+        ly,
+        t_ply,
+        e1,
+        e2,
+        g12,
+        g23,
+        nu12,
+        rho,
+        dt_safety,
+        surface_f: t
+            .real("surface.f")
+            .input()
+            .len(3 * nn)
+            .unit("N")
+            .start_real(0.0)
+            .describe("nodal contact forces acting on the target, [fx0, fy0, fz0, ...], held over the step")
+            .id(),
+        load: t
+            .real("load.force_N")
+            .input()
+            .unit("N")
+            .start_real(0.0)
+            .describe("extra resultant, compressive positive, applied as uniform pressure over the top skin")
+            .id(),
+        facets: t
+            .integer("surface.facets")
+            .output()
+            .len(4 * nf)
+            .describe("surface facets: 0-based node indices, counter-clockwise seen from outside (+z)")
+            .id(),
+        surface_x: t.real("surface.x").output().len(3 * nn).unit("m").describe("current surface node positions").id(),
+        surface_v: t.real("surface.v").output().len(3 * nn).unit("m/s").describe("current surface node velocities").id(),
+        interface_force: t
+            .real("interface.force_N")
+            .output()
+            .unit("N")
+            .describe("total compressive force received by the surface (contact + load)")
+            .id(),
+        deflection: t
+            .real("plate.center_deflection_m")
+            .output()
+            .unit("m")
+            .describe("deflection of the back face at the plate centre, positive along -z")
+            .id(),
+        damaged: t
+            .real("plate.damaged_area_m2")
+            .output()
+            .unit("m2")
+            .describe("projected area where any ply has intralaminar (Hashin) damage")
+            .id(),
+        delaminated: t
+            .real("plate.delaminated_area_m2")
+            .output()
+            .unit("m2")
+            .describe("projected area where any interface has reached delamination onset (quadratic criterion)")
+            .id(),
+        damaged_ply_mode: t
+            .real("plate.damaged_area_ply_mode_m2")
+            .output()
+            .len(4 * nplies)
+            .unit("m2")
+            .describe("damaged area per ply (top first) and Hashin mode [ft, fc, mt, mc]")
+            .id(),
+        first_damage_t: t
+            .real("plate.first_damage_time_s")
+            .output()
+            .unit("s")
+            .describe("time of the first intralaminar damage (-1 before)")
+            .id(),
+        first_damage_f: t
+            .real("plate.first_damage_force_N")
+            .output()
+            .unit("N")
+            .describe("interface force at the first intralaminar damage (-1 before)")
+            .id(),
+        first_delam_t: t
+            .real("plate.first_delamination_time_s")
+            .output()
+            .unit("s")
+            .describe("time of the first delamination onset (-1 before)")
+            .id(),
+        first_delam_f: t
+            .real("plate.first_delamination_force_N")
+            .output()
+            .unit("N")
+            .describe("interface force at the first delamination onset (-1 before)")
+            .id(),
+        momentum: t
+            .real("plate.momentum_Ns")
+            .output()
+            .unit("N.s")
+            .describe("momentum of the plate along -z")
+            .id(),
+        reaction: t
+            .real("plate.support_impulse_Ns")
+            .output()
+            .unit("N.s")
+            .describe("impulse of the support reactions on the plate so far, along +z")
+            .id(),
+        e_kin: t.real("energy.kinetic_J").output().unit("J").describe("kinetic energy").id(),
+        e_strain: t.real("energy.strain_J").output().unit("J").describe("recoverable strain energy").id(),
+        e_hg: t.real("energy.hourglass_J").output().unit("J").describe("hourglass (stabilisation) energy").id(),
+        e_dmg: t.real("energy.damage_J").output().unit("J").describe("energy dissipated by ply damage").id(),
+        e_ext: t
+            .real("energy.external_work_J")
+            .output()
+            .unit("J")
+            .describe("work of the surface forces and the load")
+            .id(),
+    };
+    (t, ids)
+}
+
+fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
+    let mut h = seed;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+fn token(t: &VariableTable) -> String {
+    let mut s = String::from("hail-plate-1");
+    for v in &t.vars {
+        s.push_str(&format!("|{}:{:?}:{:?}:{}", v.name, v.ty, v.causality, v.len));
+    }
+    let a = fnv1a(0xcbf2_9ce4_8422_2325, s.as_bytes());
+    let b = fnv1a(0x8422_2325_cbf2_9ce4, s.as_bytes());
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+fn to_model_error(e: PlateError) -> ModelError {
+    match e {
+        PlateError::OutOfRange { name, value, allowed } => ModelError::OutOfRange { name, value, allowed },
+        other => ModelError::Other(other.to_string()),
+    }
+}
+
+fn real_in(io: &Io, id: VarId, name: &str, (lo, hi): (f64, f64)) -> Result<f64, ModelError> {
+    let v = io.real(id);
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(ModelError::OutOfRange {
+            name: name.into(),
+            value: v.to_string(),
+            allowed: format!("[{lo}, {hi}]"),
+        })
+    }
+}
+
+/// The FMU model of the plate.
+#[derive(Debug)]
+pub struct PlateModel {
+    config: PlateConfig,
+    ids: Ids,
+    plate: Option<Plate>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    params: PlateParams,
+    state: PlateState,
+}
+
+impl PlateModel {
+    /// The plate, once set up.
+    pub fn plate(&self) -> Option<&Plate> {
+        self.plate.as_ref()
+    }
+
+    fn params(&self, io: &Io) -> Result<PlateParams, ModelError> {
+        let i = &self.ids;
+        let mut p = self.config.params(&PlateParams::default());
+        p.length_x_m = real_in(io, i.lx, "plate.length_x_m", ranges::LENGTH_M)?;
+        p.length_y_m = real_in(io, i.ly, "plate.length_y_m", ranges::LENGTH_M)?;
+        p.ply_thickness_m = real_in(io, i.t_ply, "plate.ply_thickness_m", ranges::PLY_THICKNESS_M)?;
+        p.dt_safety = real_in(io, i.dt_safety, "plate.dt_safety", ranges::DT_SAFETY)?;
+        p.ply.E1_Pa = real_in(io, i.e1, "ply.E1_Pa", E_RANGE)?;
+        p.ply.E2_Pa = real_in(io, i.e2, "ply.E2_Pa", E_RANGE)?;
+        p.ply.G12_Pa = real_in(io, i.g12, "ply.G12_Pa", E_RANGE)?;
+        p.ply.G23_Pa = real_in(io, i.g23, "ply.G23_Pa", E_RANGE)?;
+        p.ply.nu12 = real_in(io, i.nu12, "ply.nu12", NU_RANGE)?;
+        p.ply.rho_kgpm3 = real_in(io, i.rho, "ply.rho_kgpm3", RHO_RANGE)?;
+        Ok(p)
+    }
+
+    fn write_outputs(&self, io: &mut Io) {
+        let Some(p) = &self.plate else { return };
+        let i = self.ids;
+        p.surface_positions(io.reals_mut(i.surface_x));
+        p.surface_velocities(io.reals_mut(i.surface_v));
+        io.set_real(i.interface_force, p.interface_force());
+        io.set_real(i.deflection, p.center_deflection());
+        io.set_real(i.damaged, p.damaged_area());
+        io.set_real(i.delaminated, p.delaminated_area());
+        let per = p.damaged_area_per_ply();
+        let out = io.reals_mut(i.damaged_ply_mode);
+        for (k, a) in per.iter().enumerate() {
+            for m in Mode::ALL {
+                out[4 * k + m as usize] = a[m as usize];
+            }
+        }
+        let (t, f) = p.first_damage().map(|v| (v[0], v[1])).unwrap_or((-1.0, -1.0));
+        io.set_real(i.first_damage_t, t);
+        io.set_real(i.first_damage_f, f);
+        let (t, f) = p.first_delamination().map(|v| (v[0], v[1])).unwrap_or((-1.0, -1.0));
+        io.set_real(i.first_delam_t, t);
+        io.set_real(i.first_delam_f, f);
+        io.set_real(i.momentum, -p.momentum()[2]);
+        io.set_real(i.reaction, p.reaction_impulse()[2]);
+        let e = p.energies();
+        io.set_real(i.e_kin, e.kinetic);
+        io.set_real(i.e_strain, e.strain);
+        io.set_real(i.e_hg, e.hourglass);
+        io.set_real(i.e_dmg, e.dissipated);
+        io.set_real(i.e_ext, e.external_work);
+    }
+
+    fn read_inputs(&mut self, io: &Io) -> Result<(), ModelError> {
+        let i = self.ids;
+        let p = self
+            .plate
+            .as_mut()
+            .ok_or_else(|| ModelError::Other("step before setup".into()))?;
+        p.set_surface_forces(io.reals(i.surface_f)).map_err(to_model_error)?;
+        p.set_load(io.real(i.load)).map_err(to_model_error)?;
+        Ok(())
+    }
+}
+
+impl FmuModel for PlateModel {
+    type Config = PlateConfig;
+
+    fn info(config: &PlateConfig) -> ModelInfo {
+        let (variables, _) = table(config);
+        ModelInfo {
+            model_identifier: "plate".into(),
+            model_name: "plate".into(),
+            description: format!(
+                "Composite plate: {} [{}] laminate of solid hexahedra (one-point, physical hourglass control), \
+                 explicit dynamics, Hashin ply damage and delamination onset; edges {}",
+                config.material.name, config.layup_deg, config.edges
+            ),
+            token: token(&variables),
+            default_start_time: 0.0,
+            default_stop_time: 1e-3,
+            default_step_size: 1e-6,
+            variables,
+        }
+    }
+
+    fn new(config: PlateConfig) -> Result<Self, ModelError> {
+        config.validate().map_err(to_model_error)?;
+        let (_, ids) = table(&config);
+        Ok(PlateModel { config, ids, plate: None })
+    }
+
+    fn setup(&mut self, io: &mut Io) -> Result<(), ModelError> {
+        let params = self.params(io)?;
+        let plate = Plate::new(params).map_err(to_model_error)?;
+        if 3 * plate.surface_node_count() != io.reals(self.ids.surface_x).len() {
+            return Err(ModelError::Other(format!(
+                "mesh has {} surface nodes, the variable table {}",
+                plate.surface_node_count(),
+                io.reals(self.ids.surface_x).len() / 3
+            )));
+        }
+        for (k, f) in plate.surface_facets().iter().enumerate() {
+            for a in 0..4 {
+                io.ints_mut(self.ids.facets)[4 * k + a] = f[a] as i32;
+            }
+        }
+        self.plate = Some(plate);
+        self.read_inputs(io)?;
+        self.write_outputs(io);
+        Ok(())
+    }
+
+    fn step(&mut self, _t: f64, h: f64, io: &mut Io) -> Result<(), ModelError> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(ModelError::OutOfRange {
+                name: "communication step".into(),
+                value: h.to_string(),
+                allowed: "> 0 s".into(),
+            });
+        }
+        self.read_inputs(io)?;
+        let p = self
+            .plate
+            .as_mut()
+            .ok_or_else(|| ModelError::Other("step before setup".into()))?;
+        let t0 = p.time();
+        p.advance(t0 + h).map_err(|e| ModelError::Failed {
+            time: t0,
+            message: e.to_string(),
+        })?;
+        self.write_outputs(io);
+        Ok(())
+    }
+
+    fn save(&self) -> Result<Vec<u8>, ModelError> {
+        let blob = self.plate.as_ref().map(|p| Saved {
+            params: p.params().clone(),
+            state: p.state(),
+        });
+        bincode::serialize(&blob).map_err(|e| ModelError::Other(format!("save: {e}")))
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let blob: Option<Saved> =
+            bincode::deserialize(bytes).map_err(|e| ModelError::Other(format!("restore: {e}")))?;
+        match blob {
+            None => {
+                self.plate = None;
+                Ok(())
+            }
+            Some(s) => {
+                if self.plate.as_ref().map(|p| p.params() != &s.params).unwrap_or(true) {
+                    self.plate = Some(Plate::new(s.params).map_err(to_model_error)?);
+                }
+                self.plate
+                    .as_mut()
+                    .expect("built above")
+                    .set_state(s.state)
+                    .map_err(to_model_error)
+            }
+        }
+    }
+}
