@@ -106,6 +106,37 @@ pub const SENSOR_PARAMS: &[(&str, &str, Conv)] = &[
     ("bar.dt_safety", "dt_safety", Conv::Real),
 ];
 
+/// Composite plate (`target.kind = "composite-plate"`): FMI parameter of
+/// plate.fmu ← field of `[target.plate]` / `[target.ply]`.
+pub const PLATE_PARAMS: &[(&str, &str, Conv)] = &[
+    ("plate.length_x_m", "plate.length_x_m", Conv::Real),
+    ("plate.length_y_m", "plate.length_y_m", Conv::Real),
+    ("plate.ply_thickness_m", "plate.ply_thickness_m", Conv::Real),
+    ("plate.dt_safety", "plate.dt_safety", Conv::Real),
+    ("ply.E1_Pa", "ply.E1_Pa", Conv::Real),
+    ("ply.E2_Pa", "ply.E2_Pa", Conv::Real),
+    ("ply.G12_Pa", "ply.G12_Pa", Conv::Real),
+    ("ply.G23_Pa", "ply.G23_Pa", Conv::Real),
+    ("ply.nu12", "ply.nu12", Conv::Real),
+    ("ply.rho_kgpm3", "ply.rho_kgpm3", Conv::Real),
+];
+
+/// Structural `[target.plate]` keys copied into plate.fmu's
+/// `resources/config.toml` (the String settings: fmi-export has no String
+/// variables, so they are build-time configuration, like the sensor's
+/// section divisions).
+pub const PLATE_CONFIG_KEYS: &[&str] = &[
+    "layup_deg",
+    "edges",
+    "elements_x",
+    "elements_y",
+    "elements_per_ply",
+    "damage",
+];
+
+/// Default ply material file of the plate.
+pub const PLATE_DEFAULT_MATERIAL: &str = "models/plate/im7-8552.toml";
+
 /// Where a projectile parameter's value comes from.
 #[derive(Debug, Clone, Copy)]
 pub enum Source {
@@ -333,6 +364,48 @@ pub fn sensor_config(s: Option<&Scenario>) -> Result<Table, String> {
             cfg.insert("section_divisions".into(), Value::Table(sec));
         }
     }
+    Ok(cfg)
+}
+
+/// The plate's parameters (only those given by the scenario).
+pub fn plate_params(s: &Scenario) -> Result<Vec<(String, ParamValue)>, String> {
+    let t = &s.file.target;
+    let mut out = Vec::new();
+    for &(name, field, conv) in PLATE_PARAMS {
+        let (table, key) = field.split_once('.').expect("dotted");
+        let src = if table == "plate" { &t.plate } else { &t.ply };
+        if let Some(v) = src.as_ref().and_then(|x| x.get(key)) {
+            out.push((name.to_string(), convert(name, v, conv)?));
+        }
+    }
+    Ok(out)
+}
+
+/// The plate's `resources/config.toml`: the structural `[target.plate]`
+/// keys and `[material]`, the ply material file (`target.plate.material`,
+/// relative to the scenario file or the repository) as a table.
+pub fn plate_config(s: Option<&Scenario>) -> Result<Table, String> {
+    let mut cfg = Table::new();
+    let plate = s.and_then(|s| s.file.target.plate.clone()).unwrap_or_default();
+    for k in PLATE_CONFIG_KEYS {
+        if let Some(v) = plate.get(*k) {
+            cfg.insert((*k).into(), v.clone());
+        }
+    }
+    let rel = plate
+        .get("material")
+        .and_then(|v| v.as_str())
+        .unwrap_or(PLATE_DEFAULT_MATERIAL)
+        .to_string();
+    let base = s.and_then(|s| s.path.as_ref()).and_then(|p| p.parent());
+    let path = crate::scenario::find_file(&rel, base).ok_or_else(|| {
+        format!("target.plate.material: ply material file \"{rel}\" not found (looked relative to the scenario file and the repository)")
+    })?;
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| format!("target.plate.material: {}: {e}", path.display()))?;
+    let mat: Table = toml::from_str(&text)
+        .map_err(|e| format!("target.plate.material: {}: {}", path.display(), e.message()))?;
+    cfg.insert("material".into(), Value::Table(mat));
     Ok(cfg)
 }
 

@@ -29,6 +29,8 @@ use crate::ssp;
 pub const PROJECTILE_LIB: &str = "libprojectile_fmu.so";
 /// File name of the sensor unit library.
 pub const SENSOR_LIB: &str = "libsensor_fmu.so";
+/// File name of the composite-plate unit library.
+pub const PLATE_LIB: &str = "libplate_fmu.so";
 
 /// Directories searched for the unit libraries, in order.
 pub fn search_dirs() -> Vec<PathBuf> {
@@ -174,13 +176,18 @@ fn toml_text(t: &toml::Table) -> String {
 }
 
 /// Build `DIR/projectile.fmu`, `DIR/sensor.fmu` and `DIR/system.ssd`
-/// (structural configuration from the scenario if given).
+/// (structural configuration from the scenario if given); for
+/// `target.kind = "composite-plate"` `DIR/plate.fmu` instead of the sensor
+/// ([`build_plate`]; `Built::sensor` is then the plate).
 pub fn build(
     out: &Path,
     version: FmiVersion,
     scenario: Option<&Scenario>,
     vtk_dir: Option<&Path>,
 ) -> Result<Built> {
+    if scenario.is_some_and(|s| s.file.target.kind == "composite-plate") {
+        return build_plate(out, version, scenario, vtk_dir);
+    }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let sensor_lib = find_library(SENSOR_LIB)?;
     let sensor_cfg = toml_text(&mapping::sensor_config(scenario).map_err(Error::Package)?);
@@ -209,6 +216,39 @@ pub fn build(
     Ok(Built {
         projectile,
         sensor,
+        ssd,
+        surface_nodes: nn,
+        surface_facets: nf,
+    })
+}
+
+/// Build `DIR/plate.fmu` (the composite plate, `resources/config.toml` from
+/// `[target.plate]` and the ply material file), `DIR/projectile.fmu` sized
+/// to its surface and `DIR/system.ssd` (target component `plate`).
+pub fn build_plate(
+    out: &Path,
+    version: FmiVersion,
+    scenario: Option<&Scenario>,
+    vtk_dir: Option<&Path>,
+) -> Result<Built> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let lib = find_library(PLATE_LIB)?;
+    let cfg = toml_text(&mapping::plate_config(scenario).map_err(Error::Package)?);
+    let xml = model_description_from_library(&lib, version, &cfg)?;
+    let md = ModelDescription::parse(&xml)
+        .map_err(|m| Error::Package(format!("plate model description: {m}")))?;
+    let (nn, nf) = interface_size(&md).map_err(|m| Error::Package(format!("plate: {m}")))?;
+    let plate = out.join("plate.fmu");
+    write_fmu(&plate, &xml, &md, &lib, &[("config.toml", cfg.into_bytes())])?;
+    let (projectile, proj_md) = build_projectile(out, version, scenario, nn, nf, vtk_dir)?;
+    let mds: HashMap<String, &ModelDescription> =
+        [("projectile".to_string(), &proj_md), ("plate".to_string(), &md)].into();
+    let sys = ssp::target_system("plate", "plate.fmu", "projectile.fmu", false);
+    sys.check_against(&mds)?;
+    let ssd = write_ssd(out, &sys.with_types_from(&mds))?;
+    Ok(Built {
+        projectile,
+        sensor: plate,
         ssd,
         surface_nodes: nn,
         surface_facets: nf,

@@ -310,11 +310,12 @@ pub fn run_with(
     let kind = f.target.kind.as_str();
     let target_name = match kind {
         "pressure-bar" => Some("sensor"),
+        "composite-plate" => Some("plate"),
         "fmu" => Some("target"),
         _ => None,
     };
     let sys: SystemStructure = match kind {
-        "pressure-bar" => {
+        "pressure-bar" | "composite-plate" => {
             if !resuming {
                 package::build(&fmus, opts.fmi_version, Some(scenario), Some(&vtk_dir))?;
             }
@@ -428,6 +429,11 @@ pub fn run_with(
         } else {
             if name == "sensor" {
                 params = mapping::sensor_params(scenario)
+                    .map_err(|m| Error::fmu(slave.fmu().path(), m))?;
+                set_params(&mut slave, &params)?;
+            }
+            if name == "plate" {
+                params = mapping::plate_params(scenario)
                     .map_err(|m| Error::fmu(slave.fmu().path(), m))?;
                 set_params(&mut slave, &params)?;
             }

@@ -40,6 +40,8 @@ pub enum Kind {
         max: i64,
     },
     Bool,
+    /// Any string (e.g. a stacking sequence).
+    Text,
     /// One of the listed strings.
     Choice(&'static [&'static str]),
     /// A file path (relative to the scenario file, or to the repository).
@@ -162,7 +164,7 @@ pub const SCHEMA: &[Field] = &[
     boolean("ice.failure", "from the model file", "Tensile failure on/off."),
     boolean("ice.plasticity", "from the model file", "Plasticity on/off (off: linear elastic)."),
     table("target", "What the hailstone strikes."),
-    choice("target.kind", &["pressure-bar", "rigid-wall", "fmu"], "pressure-bar", "pressure-bar: the FE bar (sensor.fmu); rigid-wall: the projectile alone against its built-in rigid plane z = 0; fmu: a user target FMU honouring docs/interface.md (target.fmu)."),
+    choice("target.kind", &["pressure-bar", "rigid-wall", "fmu", "composite-plate"], "pressure-bar", "pressure-bar: the FE bar (sensor.fmu); rigid-wall: the projectile alone against its built-in rigid plane z = 0; fmu: a user target FMU honouring docs/interface.md (target.fmu); composite-plate: the FE laminate (plate.fmu, [target.plate] and [target.ply])."),
     Field { path: "target.model", kind: Kind::Path, default: "models/bar/pressure-bar.toml (if present)", doc: "Bar model file; its values are defaults for the fields below." },
     Field { path: "target.fmu", kind: Kind::Path, default: "", doc: "Target FMU file for kind = \"fmu\"." },
     real("target.diameter_m", "m", 0.0, 1.0, "bar model file / sensor default 0.08", "Bar diameter."),
@@ -178,6 +180,25 @@ pub const SCHEMA: &[Field] = &[
     real("target.rho_kgpm3", "kg/m3", 0.0, 1e5, "bar model file / 2700", "Bar density."),
     real0("target.hourglass_coefficient", "1", 0.0, 1.0, "bar model file / 0.3", "Hourglass stiffness coefficient Q."),
     real("target.dt_safety", "1", 0.0, 1.0, "bar model file / 0.9", "Safety factor on the bar's stable time step."),
+    table("target.plate", "The composite plate (kind = \"composite-plate\"; plate.fmu). Defaults are plate.fmu's."),
+    real("target.plate.length_x_m", "m", 0.0, 10.0, "0.15", "Plate length along x (centred on the impact point)."),
+    real("target.plate.length_y_m", "m", 0.0, 10.0, "0.10", "Plate length along y."),
+    real("target.plate.ply_thickness_m", "m", 0.0, 0.1, "0.5e-3", "Thickness of one ply; the laminate is n_plies times this."),
+    Field { path: "target.plate.layup_deg", kind: Kind::Text, default: "45,0,-45,90,90,-45,0,45", doc: "Stacking sequence in degrees, top (impacted) ply first; \"[45/0/-45/90]s\" also accepted (structural: resources/config.toml of plate.fmu)." },
+    choice("target.plate.edges", &["clamped", "simply-supported"], "simply-supported", "Edge support (structural)."),
+    Field { path: "target.plate.material", kind: Kind::Path, default: "models/plate/im7-8552.toml", doc: "Ply material file (structural; its elastic constants are the defaults of [target.ply])." },
+    int("target.plate.elements_x", 2, 2000, "60", "In-plane elements along x (even; structural: sets the interface size)."),
+    int("target.plate.elements_y", 2, 2000, "40", "In-plane elements along y (even; structural)."),
+    int("target.plate.elements_per_ply", 1, 16, "1", "Element layers per ply (structural)."),
+    boolean("target.plate.damage", "true", "Hashin ply damage on (false: linear elastic plies; structural)."),
+    real("target.plate.dt_safety", "1", 0.0, 1.0, "0.9", "Safety factor on the plate's stable time step."),
+    table("target.ply", "Ply elastic constants overriding the material file's (plate.fmu parameters ply.*)."),
+    real("target.ply.E1_Pa", "Pa", 0.0, 1e13, "material file", "Longitudinal modulus."),
+    real("target.ply.E2_Pa", "Pa", 0.0, 1e13, "material file", "Transverse modulus (E3 = E2)."),
+    real("target.ply.G12_Pa", "Pa", 0.0, 1e13, "material file", "In-plane shear modulus (G13 = G12)."),
+    real("target.ply.G23_Pa", "Pa", 0.0, 1e13, "material file", "Transverse shear modulus."),
+    Field { path: "target.ply.nu12", kind: Kind::Real { unit: "1", min: -0.99, max: 0.99, min_open: false }, default: "material file", doc: "Major Poisson's ratio." },
+    real("target.ply.rho_kgpm3", "kg/m3", 0.0, 1e5, "material file", "Ply density."),
     table("coupling", "The co-simulation algorithm."),
     choice("coupling.algorithm", &["gauss-seidel", "jacobi"], "gauss-seidel", "Fixed-step Gauss-Seidel (projectile first, then target) or Jacobi."),
     real("coupling.step_s", "s", 0.0, 1e-3, "2e-7", "Base communication step (a whole number of picoseconds)."),
@@ -262,6 +283,10 @@ pub struct Target {
     pub rho_kgpm3: Option<f64>,
     pub hourglass_coefficient: Option<f64>,
     pub dt_safety: Option<f64>,
+    /// `[target.plate]` (kind = "composite-plate").
+    pub plate: Option<toml::Table>,
+    /// `[target.ply]` (kind = "composite-plate").
+    pub ply: Option<toml::Table>,
 }
 
 impl Default for Target {
@@ -281,6 +306,8 @@ impl Default for Target {
             rho_kgpm3: None,
             hourglass_coefficient: None,
             dt_safety: None,
+            plate: None,
+            ply: None,
         }
     }
 }
@@ -485,6 +512,7 @@ fn describe(kind: &Kind) -> String {
                 .join(", ")
         ),
         Kind::Path => "a file path (string)".into(),
+        Kind::Text => "a string".into(),
         Kind::Table => "a table".into(),
     }
 }
@@ -592,7 +620,7 @@ fn check_tree(t: &mut Table, prefix: &str, o: &Origin) -> Result<()> {
                 Value::String(s) if c.contains(&s.as_str()) => {}
                 other => return Err(bad(other)),
             },
-            Kind::Path => {
+            Kind::Path | Kind::Text => {
                 if !matches!(v, Value::String(_)) {
                     return Err(bad(v));
                 }
@@ -756,7 +784,13 @@ impl Scenario {
                     "kind = \"fmu\" needs target.fmu = \"path/to/target.fmu\"".into(),
                 ))
             }
-            "rigid-wall" | "pressure-bar" if t.fmu.is_some() => {
+            k if k != "composite-plate" && (t.plate.is_some() || t.ply.is_some()) => {
+                return Err(err(
+                    if t.plate.is_some() { "target.plate" } else { "target.ply" },
+                    format!("only allowed with target.kind = \"composite-plate\" (kind is \"{k}\")"),
+                ))
+            }
+            "rigid-wall" | "pressure-bar" | "composite-plate" if t.fmu.is_some() => {
                 return Err(err(
                     "target.fmu",
                     format!(
@@ -1119,7 +1153,7 @@ end_time_s = 1e-5
                 Kind::Int { min, .. } => Value::Integer(min),
                 Kind::Bool => Value::Boolean(true),
                 Kind::Choice(c) => Value::String(c[0].into()),
-                Kind::Path => continue,
+                Kind::Path | Kind::Text => continue,
             };
             set_path(&mut t, f.path, v).unwrap();
         }
