@@ -116,6 +116,11 @@ pub struct Summary {
     pub energy_balance_error: f64,
     pub particles: Option<u64>,
     pub elements: Option<u64>,
+    /// Final values of the target's scalar outputs (the plate's centre
+    /// deflection, damaged areas, first-damage time and force, momentum,
+    /// support impulse, ...), by FMU variable name.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub target_outputs: BTreeMap<String, f64>,
     pub surface_nodes: Option<u64>,
     pub steps: u64,
     pub wall_time_s: f64,
@@ -391,6 +396,25 @@ pub fn run_with(
     let mut energy_balance: Vec<(String, String, f64)> = Vec::new();
     let mut particles_var = None;
     let mut elements_var = None;
+    // the target's scalar Real outputs (not energies: energy.csv has them),
+    // recorded at the end in summary.json `target_outputs`
+    let target_scalars: Vec<String> = opened
+        .iter()
+        .filter(|(n, _)| Some(n.as_str()) == target_name)
+        .flat_map(|(_, fmu)| {
+            fmu.model_description()
+                .variables
+                .iter()
+                .filter(|v| {
+                    v.ty == VarType::Real
+                        && v.len == 1
+                        && matches!(v.causality, Causality::Output)
+                        && !v.name.starts_with(vars::ENERGY_PREFIX)
+                })
+                .map(|v| v.name.clone())
+                .collect::<Vec<_>>()
+        })
+        .collect();
     for (n, fmu) in &opened {
         let md = fmu.model_description();
         for v in all_energy_vars(md) {
@@ -548,6 +572,13 @@ pub fn run_with(
     for r in [particles_ref, elements_ref].into_iter().flatten() {
         exec.watch(r);
     }
+    if let Some(t) = target_name {
+        for name in &target_scalars {
+            if let Ok(r) = exec.var_ref(t, name) {
+                exec.watch(r);
+            }
+        }
+    }
 
     // 4. Initialise (input errors still), then step.
     exec.initialize(0, Some(f.run.end_time_s)).map_err(input)?;
@@ -659,6 +690,17 @@ pub fn run_with(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    let target_outputs: BTreeMap<String, f64> = target_name
+        .map(|t| {
+            target_scalars
+                .iter()
+                .filter_map(|name| {
+                    let r = exec.var_ref(t, name).ok()?;
+                    Some((name.clone(), exec.value(r).scalar()))
+                })
+                .collect()
+        })
+        .unwrap_or_default();
     let term = exec.terminate();
     if failure.is_none() {
         if let Err(e) = term {
@@ -797,6 +839,7 @@ pub fn run_with(
         pressure_map,
         vtk_series: pvd.is_file().then(|| "vtk/particles.pvd".to_string()),
         vtk_snapshots,
+        target_outputs,
     };
     if summary.incomplete {
         let marker = out.join("INCOMPLETE");

@@ -1,0 +1,66 @@
+//! First damage of the FE plate does not depend on the mesh (issue 12): a
+//! simply supported [0/90]s IM7/8552 plate (20 x 20 mm, a/h = 10, quadrant
+//! model) under a uniform pressure ramped slowly through the load input
+//! (critically damped fundamental mode: quasi-static); the load at which
+//! the first ply damage appears changes by less than 10 % from 2.5 mm to
+//! 0.625 mm elements, and it appears in the same ply. The load lags the
+//! quasi-static one by about rate x T / pi (2 % of the first-damage load),
+//! the same for both meshes.
+
+use plate_fmu::{Abd, Edges, Layup, Plate, PlateParams, PlyMaterial};
+
+const A: f64 = 0.02;
+const T_PLY: f64 = 0.5e-3;
+const LAYUP: &str = "0,90,90,0";
+
+fn first_damage_load(n: usize) -> (f64, usize) {
+    let mut p = Plate::new(PlateParams {
+        length_x_m: A,
+        length_y_m: A,
+        ply_thickness_m: T_PLY,
+        layup_deg: LAYUP.into(),
+        edges: Edges::SimplySupported,
+        ply: PlyMaterial::im7_8552(),
+        elements_x: n,
+        elements_y: n,
+        elements_per_ply: 1,
+        physical_hourglass: true,
+        hourglass_coefficient: 0.0,
+        dt_safety: 0.9,
+        damage: true,
+        quarter: true,
+    })
+    .unwrap();
+    let abd = Abd::new(&PlyMaterial::im7_8552(), &Layup::parse(LAYUP).unwrap(), T_PLY).unwrap();
+    let f11 = abd.navier_frequency(A, A, 1, 1).unwrap();
+    p.set_mass_damping(4.0 * std::f64::consts::PI * f11);
+    let period = 1.0 / f11;
+    // ramp the pressure at 1 MPa per period until the first damage
+    let rate = 1e6 / period;
+    let quarter_area = A * A / 4.0;
+    let dt = period / 20.0;
+    let mut t = 0.0;
+    while p.first_damage().is_none() {
+        t += dt;
+        p.set_load(rate * t * quarter_area).unwrap();
+        p.advance(t).unwrap();
+        assert!(t < 80.0 * period, "no damage up to {} Pa", rate * t);
+    }
+    let [_, force] = p.first_damage().unwrap();
+    let ply = (0..4)
+        .find(|&k| p.damage_map(k).iter().any(|&d| d > 0.0))
+        .unwrap();
+    (force / quarter_area, ply)
+}
+
+#[test]
+fn first_damage_load_is_mesh_independent() {
+    let (q1, ply1) = first_damage_load(8);
+    let (q2, ply2) = first_damage_load(16);
+    println!(
+        "first damage: {q1:.4e} Pa (1.25 mm, ply {ply1}), {q2:.4e} Pa (0.625 mm, ply {ply2}); change {:+.2} %",
+        100.0 * (q2 / q1 - 1.0)
+    );
+    assert_eq!(ply1, ply2, "first damage in different plies");
+    assert!((q2 / q1 - 1.0).abs() < 0.10, "{q1} vs {q2}");
+}

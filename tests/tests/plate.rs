@@ -1,0 +1,48 @@
+//! The composite plate through the master (issue 12): a coarse 50 mm
+//! hailstone at 70 m/s on a small clamped [0/90]s IM7/8552 plate, with
+//! damage on, for 0.3 ms.
+//!
+//! - momentum: the impulse of the contact force equals the plate's momentum
+//!   plus the impulse the supports exerted on it, within 2 %;
+//! - energy: the balance of the coupled system (projectile energies + plate
+//!   kinetic, strain, hourglass, damage dissipation - external work) holds
+//!   within 2 % of the impact energy over the whole run.
+//!
+//! About 20 s on 2 cores.
+
+use hail_tests::{num, run, scratch};
+
+#[test]
+fn coupled_impulse_and_energy_balance() {
+    let out = scratch("plate-coupled");
+    let s = run(
+        "models/scenarios/plate-reference.toml",
+        &out,
+        &[
+            "projectile.spacing_m=0.005",
+            "target.plate.length_x_m=0.08",
+            "target.plate.length_y_m=0.08",
+            "target.plate.elements_x=16",
+            "target.plate.elements_y=16",
+            "target.plate.layup_deg=\"0,90,90,0\"",
+            "run.end_time_s=3e-4",
+            "output.figures=false",
+        ],
+    );
+    assert_eq!(s["status"], "completed", "{s}");
+    let t = &s["target_outputs"];
+    let impulse = num(&s, "impulse_contact_Ns");
+    let p = num(t, "plate.momentum_Ns");
+    let r = num(t, "plate.support_impulse_Ns");
+    let e = num(&s, "energy_balance_error");
+    println!(
+        "contact impulse {impulse:.5} N s, plate momentum {p:.5} + support impulse {r:.5} = {:.5}; \
+         energy balance error {e:.2e}; damaged area {} m2, first damage at {} s",
+        p + r,
+        t["plate.damaged_area_m2"],
+        t["plate.first_damage_time_s"]
+    );
+    assert!(impulse > 0.1 * num(&s, "momentum_Ns"), "little impulse: {s}");
+    assert!(((p + r) / impulse - 1.0).abs() < 0.02, "{impulse} vs {p} + {r}");
+    assert!(e < 0.02, "energy balance error {e}");
+}
