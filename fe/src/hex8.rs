@@ -364,7 +364,9 @@ pub fn internal_forces_matrix<M: Material>(
                 let row = &k[3 * al + i];
                 let mut acc = 0.0;
                 for be in 0..4 {
-                    acc += row[3 * be] * q[be][0] + row[3 * be + 1] * q[be][1] + row[3 * be + 2] * q[be][2];
+                    acc += row[3 * be] * q[be][0]
+                        + row[3 * be + 1] * q[be][1]
+                        + row[3 * be + 2] * q[be][2];
                 }
                 kq[al][i] = 0.125 * acc;
                 e += acc * q[al][i];

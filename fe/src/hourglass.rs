@@ -76,7 +76,10 @@ fn inv3(j: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
 /// zx]` with engineering shear; any symmetric positive-definite
 /// anisotropic tensor). Errors for an inverted element or a singular
 /// condensation.
-pub fn enhanced_hourglass_stiffness(x: &[[f64; 3]; 8], c: &[[f64; 6]; 6]) -> Result<HgMatrix, String> {
+pub fn enhanced_hourglass_stiffness(
+    x: &[[f64; 3]; 8],
+    c: &[[f64; 6]; 6],
+) -> Result<HgMatrix, String> {
     // centre Jacobian J_jk = dx_j / dxi_k = sum_I x_Ij XI_Ik / 8
     let mut jac = [[0.0; 3]; 3];
     for (node, xi) in x.iter().zip(XI.iter()) {
@@ -108,7 +111,11 @@ pub fn enhanced_hourglass_stiffness(x: &[[f64; 3]; 8], c: &[[f64; 6]; 6]) -> Res
             let a = 1.0 + c[0] * p[0];
             let b = 1.0 + c[1] * p[1];
             let e = 1.0 + c[2] * p[2];
-            let dn = [0.125 * c[0] * b * e, 0.125 * a * c[1] * e, 0.125 * a * b * c[2]];
+            let dn = [
+                0.125 * c[0] * b * e,
+                0.125 * a * c[1] * e,
+                0.125 * a * b * c[2],
+            ];
             for al in 0..4 {
                 for k in 0..3 {
                     dh[al][k] += hb[al][i] * dn[k];
@@ -204,7 +211,11 @@ mod tests {
     use crate::material::{LinearElastic, Material};
 
     fn iso_c(e: f64, nu: f64) -> [[f64; 6]; 6] {
-        let m = LinearElastic { E_Pa: e, nu, rho_kgpm3: 1.0 };
+        let m = LinearElastic {
+            E_Pa: e,
+            nu,
+            rho_kgpm3: 1.0,
+        };
         let (l, g) = (m.lambda(), m.shear_modulus());
         let mut c = [[0.0; 6]; 6];
         for i in 0..3 {
@@ -218,7 +229,13 @@ mod tests {
     }
 
     fn brick(a: [f64; 3]) -> [[f64; 3]; 8] {
-        std::array::from_fn(|i| [0.5 * a[0] * XI[i][0], 0.5 * a[1] * XI[i][1], 0.5 * a[2] * XI[i][2]])
+        std::array::from_fn(|i| {
+            [
+                0.5 * a[0] * XI[i][0],
+                0.5 * a[1] * XI[i][1],
+                0.5 * a[2] * XI[i][2],
+            ]
+        })
     }
 
     #[test]
@@ -241,7 +258,18 @@ mod tests {
             std::array::from_fn(|a| -0.5 * kappa * x[a][0] * x[a][0]),
         ];
         let mut f = [0.0; 24];
-        let ev = internal_forces_matrix(&g, &k, &LinearElastic { E_Pa: e, nu: 0.0, rho_kgpm3: 1.0 }, &mut (), &u, &mut f);
+        let ev = internal_forces_matrix(
+            &g,
+            &k,
+            &LinearElastic {
+                E_Pa: e,
+                nu: 0.0,
+                rho_kgpm3: 1.0,
+            },
+            &mut (),
+            &u,
+            &mut f,
+        );
         let v = lx * ly * lz;
         let want = e * kappa * kappa * v * lz * lz / 24.0;
         let got = ev.strain_energy + ev.hourglass_energy;
@@ -264,8 +292,15 @@ mod tests {
         // q.K.q > 0 for a few pseudo-random q
         let mut z = 0.3f64;
         for _ in 0..20 {
-            let q: Vec<f64> = (0..12).map(|_| { z = (z * 977.0 + 0.17).fract(); z - 0.5 }).collect();
-            let e: f64 = (0..12).map(|r| (0..12).map(|s| q[r] * k[r][s] * q[s]).sum::<f64>()).sum();
+            let q: Vec<f64> = (0..12)
+                .map(|_| {
+                    z = (z * 977.0 + 0.17).fract();
+                    z - 0.5
+                })
+                .collect();
+            let e: f64 = (0..12)
+                .map(|r| (0..12).map(|s| q[r] * k[r][s] * q[s]).sum::<f64>())
+                .sum();
             assert!(e > 0.0);
         }
         let _ = LinearElastic::ALUMINIUM.density();

@@ -346,7 +346,9 @@ impl<M: Material> ExplicitSolid<M> {
             )));
         }
         if k.iter().flatten().flatten().any(|v| !v.is_finite()) {
-            return Err(FeError::Input("hourglass matrices: non-finite entry".into()));
+            return Err(FeError::Input(
+                "hourglass matrices: non-finite entry".into(),
+            ));
         }
         self.k_mat = Some(k);
         self.refresh()
@@ -543,7 +545,14 @@ impl<M: Material> ExplicitSolid<M> {
                     let f: &mut [f64; 24] = f.try_into().expect("chunks of 24");
                     let r = match kmat {
                         None => internal_forces(&geo[cl], khg[m * ncls + cl], &mats[m], s, &ue, f),
-                        Some(km) => internal_forces_matrix(&geo[cl], &km[m * ncls + cl], &mats[m], s, &ue, f),
+                        Some(km) => internal_forces_matrix(
+                            &geo[cl],
+                            &km[m * ncls + cl],
+                            &mats[m],
+                            s,
+                            &ue,
+                            f,
+                        ),
                     };
                     *en = [r.strain_energy, r.hourglass_energy];
                     good &= r.jacobian_ratio > 0.0 && r.strain_energy.is_finite();

@@ -386,7 +386,9 @@ pub fn plate_params(s: &Scenario) -> Result<Vec<(String, ParamValue)>, String> {
 /// relative to the scenario file or the repository) as a table.
 pub fn plate_config(s: Option<&Scenario>) -> Result<Table, String> {
     let mut cfg = Table::new();
-    let plate = s.and_then(|s| s.file.target.plate.clone()).unwrap_or_default();
+    let plate = s
+        .and_then(|s| s.file.target.plate.clone())
+        .unwrap_or_default();
     for k in PLATE_CONFIG_KEYS {
         if let Some(v) = plate.get(*k) {
             cfg.insert((*k).into(), v.clone());

@@ -239,10 +239,19 @@ pub fn build_plate(
         .map_err(|m| Error::Package(format!("plate model description: {m}")))?;
     let (nn, nf) = interface_size(&md).map_err(|m| Error::Package(format!("plate: {m}")))?;
     let plate = out.join("plate.fmu");
-    write_fmu(&plate, &xml, &md, &lib, &[("config.toml", cfg.into_bytes())])?;
+    write_fmu(
+        &plate,
+        &xml,
+        &md,
+        &lib,
+        &[("config.toml", cfg.into_bytes())],
+    )?;
     let (projectile, proj_md) = build_projectile(out, version, scenario, nn, nf, vtk_dir)?;
-    let mds: HashMap<String, &ModelDescription> =
-        [("projectile".to_string(), &proj_md), ("plate".to_string(), &md)].into();
+    let mds: HashMap<String, &ModelDescription> = [
+        ("projectile".to_string(), &proj_md),
+        ("plate".to_string(), &md),
+    ]
+    .into();
     let sys = ssp::target_system("plate", "plate.fmu", "projectile.fmu", false);
     sys.check_against(&mds)?;
     let ssd = write_ssd(out, &sys.with_types_from(&mds))?;

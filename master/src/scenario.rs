@@ -786,8 +786,14 @@ impl Scenario {
             }
             k if k != "composite-plate" && (t.plate.is_some() || t.ply.is_some()) => {
                 return Err(err(
-                    if t.plate.is_some() { "target.plate" } else { "target.ply" },
-                    format!("only allowed with target.kind = \"composite-plate\" (kind is \"{k}\")"),
+                    if t.plate.is_some() {
+                        "target.plate"
+                    } else {
+                        "target.ply"
+                    },
+                    format!(
+                        "only allowed with target.kind = \"composite-plate\" (kind is \"{k}\")"
+                    ),
                 ))
             }
             "rigid-wall" | "pressure-bar" | "composite-plate" if t.fmu.is_some() => {

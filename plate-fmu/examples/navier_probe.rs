@@ -12,9 +12,20 @@ fn main() {
     let layup = Layup::parse(&lay).unwrap();
     let abd = Abd::new(&ply, &layup, t).unwrap();
     let p = PlateParams {
-        length_x_m: a, length_y_m: a, ply_thickness_m: t, layup_deg: lay.clone(),
-        edges: Edges::SimplySupported, ply: ply.clone(), elements_x: n, elements_y: n,
-        elements_per_ply: epp, physical_hourglass: q < 0.0, hourglass_coefficient: q.max(0.0), dt_safety: 0.9, damage: false, quarter: true,
+        length_x_m: a,
+        length_y_m: a,
+        ply_thickness_m: t,
+        layup_deg: lay.clone(),
+        edges: Edges::SimplySupported,
+        ply: ply.clone(),
+        elements_x: n,
+        elements_y: n,
+        elements_per_ply: epp,
+        physical_hourglass: q < 0.0,
+        hourglass_coefficient: q.max(0.0),
+        dt_safety: 0.9,
+        damage: false,
+        quarter: true,
     };
     let mut plate = Plate::new(p).unwrap();
     let f11 = abd.navier_frequency(a, a, 1, 1).unwrap();

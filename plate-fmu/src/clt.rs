@@ -144,7 +144,11 @@ impl Abd {
         let mut w = 0.0;
         for m in (1..=terms).step_by(2) {
             for n in (1..=terms).step_by(2) {
-                let sign = if ((m + n) / 2 - 1) % 2 == 0 { 1.0 } else { -1.0 };
+                let sign = if ((m + n) / 2 - 1) % 2 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                };
                 let (mf, nf) = (m as f64, n as f64);
                 w += sign * 16.0 * q0 / (pi6 * mf * nf * self.navier_denominator(mf, nf, a, b));
             }

@@ -44,7 +44,10 @@ mod tests {
         assert!((onset_index(&[0.0, 0.0, zt, 0.0, 0.0, 0.0], zt, zs) - 1.0).abs() < 1e-12);
         assert!((onset_index(&[0.0, 0.0, 0.0, 0.0, zs, 0.0], zt, zs) - 1.0).abs() < 1e-12);
         assert!((onset_index(&[0.0, 0.0, 0.0, 0.0, 0.0, -zs], zt, zs) - 1.0).abs() < 1e-12);
-        assert_eq!(onset_index(&[0.0, 0.0, -5.0 * zt, 9e9, 0.0, 0.0], zt, zs), 0.0);
+        assert_eq!(
+            onset_index(&[0.0, 0.0, -5.0 * zt, 9e9, 0.0, 0.0], zt, zs),
+            0.0
+        );
         // combined: (0.6)^2 + (0.8)^2 = 1
         let s = [0.0, 0.0, 0.6 * zt, 0.0, 0.8 * zs * 0.6, 0.8 * zs * 0.8];
         assert!((onset_index(&s, zt, zs) - 1.0).abs() < 1e-12);

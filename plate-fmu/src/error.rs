@@ -41,6 +41,10 @@ pub(crate) fn check_open(name: &str, value: f64, lo: f64, hi: f64, unit: &str) -
     if value.is_finite() && value > lo && value < hi {
         Ok(())
     } else {
-        Err(PlateError::range(name, value, &format!("({lo:e}, {hi:e}) {unit}")))
+        Err(PlateError::range(
+            name,
+            value,
+            &format!("({lo:e}, {hi:e}) {unit}"),
+        ))
     }
 }

@@ -126,25 +126,96 @@ fn table(cfg: &PlateConfig) -> (VariableTable, Ids) {
     let nf = cfg.elements_x * cfg.elements_y;
     let nplies = Layup::parse(&cfg.layup_deg).map(|l| l.len()).unwrap_or(1);
     let mut t = VariableTable::new();
-    let real_par = |t: &mut VariableTable, name: &str, unit: &str, r: (f64, f64), start: f64, doc: &str| {
-        t.real(name)
-            .parameter()
-            .unit(unit)
-            .range(r.0, r.1)
-            .start_real(start)
-            .describe(doc)
-            .id()
-    };
-    let lx = real_par(&mut t, "plate.length_x_m", "m", ranges::LENGTH_M, d.length_x_m, "plate length along x (centred on the impact axis)");
-    let ly = real_par(&mut t, "plate.length_y_m", "m", ranges::LENGTH_M, d.length_y_m, "plate length along y");
-    let t_ply = real_par(&mut t, "plate.ply_thickness_m", "m", ranges::PLY_THICKNESS_M, d.ply_thickness_m, "thickness of one ply (the laminate fills -h <= z <= 0)");
-    let e1 = real_par(&mut t, "ply.E1_Pa", "Pa", E_RANGE, m.E1_Pa, "ply longitudinal modulus (default: the material file's)");
-    let e2 = real_par(&mut t, "ply.E2_Pa", "Pa", E_RANGE, m.E2_Pa, "ply transverse modulus, E3 = E2");
-    let g12 = real_par(&mut t, "ply.G12_Pa", "Pa", E_RANGE, m.G12_Pa, "ply in-plane shear modulus, G13 = G12");
-    let g23 = real_par(&mut t, "ply.G23_Pa", "Pa", E_RANGE, m.G23_Pa, "ply transverse shear modulus");
-    let nu12 = real_par(&mut t, "ply.nu12", "1", NU_RANGE, m.nu12, "ply major Poisson's ratio");
-    let rho = real_par(&mut t, "ply.rho_kgpm3", "kg/m3", RHO_RANGE, m.rho_kgpm3, "ply density");
-    let dt_safety = real_par(&mut t, "plate.dt_safety", "1", ranges::DT_SAFETY, d.dt_safety, "safety factor on the stable time step");
+    let real_par =
+        |t: &mut VariableTable, name: &str, unit: &str, r: (f64, f64), start: f64, doc: &str| {
+            t.real(name)
+                .parameter()
+                .unit(unit)
+                .range(r.0, r.1)
+                .start_real(start)
+                .describe(doc)
+                .id()
+        };
+    let lx = real_par(
+        &mut t,
+        "plate.length_x_m",
+        "m",
+        ranges::LENGTH_M,
+        d.length_x_m,
+        "plate length along x (centred on the impact axis)",
+    );
+    let ly = real_par(
+        &mut t,
+        "plate.length_y_m",
+        "m",
+        ranges::LENGTH_M,
+        d.length_y_m,
+        "plate length along y",
+    );
+    let t_ply = real_par(
+        &mut t,
+        "plate.ply_thickness_m",
+        "m",
+        ranges::PLY_THICKNESS_M,
+        d.ply_thickness_m,
+        "thickness of one ply (the laminate fills -h <= z <= 0)",
+    );
+    let e1 = real_par(
+        &mut t,
+        "ply.E1_Pa",
+        "Pa",
+        E_RANGE,
+        m.E1_Pa,
+        "ply longitudinal modulus (default: the material file's)",
+    );
+    let e2 = real_par(
+        &mut t,
+        "ply.E2_Pa",
+        "Pa",
+        E_RANGE,
+        m.E2_Pa,
+        "ply transverse modulus, E3 = E2",
+    );
+    let g12 = real_par(
+        &mut t,
+        "ply.G12_Pa",
+        "Pa",
+        E_RANGE,
+        m.G12_Pa,
+        "ply in-plane shear modulus, G13 = G12",
+    );
+    let g23 = real_par(
+        &mut t,
+        "ply.G23_Pa",
+        "Pa",
+        E_RANGE,
+        m.G23_Pa,
+        "ply transverse shear modulus",
+    );
+    let nu12 = real_par(
+        &mut t,
+        "ply.nu12",
+        "1",
+        NU_RANGE,
+        m.nu12,
+        "ply major Poisson's ratio",
+    );
+    let rho = real_par(
+        &mut t,
+        "ply.rho_kgpm3",
+        "kg/m3",
+        RHO_RANGE,
+        m.rho_kgpm3,
+        "ply density",
+    );
+    let dt_safety = real_par(
+        &mut t,
+        "plate.dt_safety",
+        "1",
+        ranges::DT_SAFETY,
+        d.dt_safety,
+        "safety factor on the stable time step",
+    );
     let ids = Ids {
         lx,
         ly,
@@ -272,7 +343,10 @@ fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
 fn token(t: &VariableTable) -> String {
     let mut s = String::from("hail-plate-1");
     for v in &t.vars {
-        s.push_str(&format!("|{}:{:?}:{:?}:{}", v.name, v.ty, v.causality, v.len));
+        s.push_str(&format!(
+            "|{}:{:?}:{:?}:{}",
+            v.name, v.ty, v.causality, v.len
+        ));
     }
     let a = fnv1a(0xcbf2_9ce4_8422_2325, s.as_bytes());
     let b = fnv1a(0x8422_2325_cbf2_9ce4, s.as_bytes());
@@ -288,7 +362,15 @@ fn token(t: &VariableTable) -> String {
 
 fn to_model_error(e: PlateError) -> ModelError {
     match e {
-        PlateError::OutOfRange { name, value, allowed } => ModelError::OutOfRange { name, value, allowed },
+        PlateError::OutOfRange {
+            name,
+            value,
+            allowed,
+        } => ModelError::OutOfRange {
+            name,
+            value,
+            allowed,
+        },
         other => ModelError::Other(other.to_string()),
     }
 }
@@ -331,7 +413,12 @@ impl PlateModel {
         let mut p = self.config.params(&PlateParams::default());
         p.length_x_m = real_in(io, i.lx, "plate.length_x_m", ranges::LENGTH_M)?;
         p.length_y_m = real_in(io, i.ly, "plate.length_y_m", ranges::LENGTH_M)?;
-        p.ply_thickness_m = real_in(io, i.t_ply, "plate.ply_thickness_m", ranges::PLY_THICKNESS_M)?;
+        p.ply_thickness_m = real_in(
+            io,
+            i.t_ply,
+            "plate.ply_thickness_m",
+            ranges::PLY_THICKNESS_M,
+        )?;
         p.dt_safety = real_in(io, i.dt_safety, "plate.dt_safety", ranges::DT_SAFETY)?;
         p.ply.E1_Pa = real_in(io, i.e1, "ply.E1_Pa", E_RANGE)?;
         p.ply.E2_Pa = real_in(io, i.e2, "ply.E2_Pa", E_RANGE)?;
@@ -358,10 +445,16 @@ impl PlateModel {
                 out[4 * k + m as usize] = a[m as usize];
             }
         }
-        let (t, f) = p.first_damage().map(|v| (v[0], v[1])).unwrap_or((-1.0, -1.0));
+        let (t, f) = p
+            .first_damage()
+            .map(|v| (v[0], v[1]))
+            .unwrap_or((-1.0, -1.0));
         io.set_real(i.first_damage_t, t);
         io.set_real(i.first_damage_f, f);
-        let (t, f) = p.first_delamination().map(|v| (v[0], v[1])).unwrap_or((-1.0, -1.0));
+        let (t, f) = p
+            .first_delamination()
+            .map(|v| (v[0], v[1]))
+            .unwrap_or((-1.0, -1.0));
         io.set_real(i.first_delam_t, t);
         io.set_real(i.first_delam_f, f);
         io.set_real(i.momentum, -p.momentum()[2]);
@@ -380,7 +473,8 @@ impl PlateModel {
             .plate
             .as_mut()
             .ok_or_else(|| ModelError::Other("step before setup".into()))?;
-        p.set_surface_forces(io.reals(i.surface_f)).map_err(to_model_error)?;
+        p.set_surface_forces(io.reals(i.surface_f))
+            .map_err(to_model_error)?;
         p.set_load(io.real(i.load)).map_err(to_model_error)?;
         Ok(())
     }
@@ -410,7 +504,11 @@ impl FmuModel for PlateModel {
     fn new(config: PlateConfig) -> Result<Self, ModelError> {
         config.validate().map_err(to_model_error)?;
         let (_, ids) = table(&config);
-        Ok(PlateModel { config, ids, plate: None })
+        Ok(PlateModel {
+            config,
+            ids,
+            plate: None,
+        })
     }
 
     fn setup(&mut self, io: &mut Io) -> Result<(), ModelError> {
@@ -473,7 +571,12 @@ impl FmuModel for PlateModel {
                 Ok(())
             }
             Some(s) => {
-                if self.plate.as_ref().map(|p| p.params() != &s.params).unwrap_or(true) {
+                if self
+                    .plate
+                    .as_ref()
+                    .map(|p| p.params() != &s.params)
+                    .unwrap_or(true)
+                {
                     self.plate = Some(Plate::new(s.params).map_err(to_model_error)?);
                 }
                 self.plate

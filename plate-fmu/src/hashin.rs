@@ -371,7 +371,11 @@ fn equivalent(k: usize, e: &[f64; 6], s: &Sym) -> (f64, f64) {
             pos(e[1]).powi(2) + pos(e[2]).powi(2) + e[3] * e[3] + e[4] * e[4] + e[5] * e[5],
         ),
         _ => (
-            pos(-s[1]) * pos(-e[1]) + pos(-s[2]) * pos(-e[2]) + s[3] * e[3] + s[4] * e[4] + s[5] * e[5],
+            pos(-s[1]) * pos(-e[1])
+                + pos(-s[2]) * pos(-e[2])
+                + s[3] * e[3]
+                + s[4] * e[4]
+                + s[5] * e[5],
             pos(-e[1]).powi(2) + pos(-e[2]).powi(2) + e[3] * e[3] + e[4] * e[4] + e[5] * e[5],
         ),
     };

@@ -111,7 +111,10 @@ mod tests {
     #[test]
     fn parses_the_forms() {
         let q = Layup::parse("45,0,-45,90,90,-45,0,45").unwrap();
-        assert_eq!(q.angles_deg, vec![45.0, 0.0, -45.0, 90.0, 90.0, -45.0, 0.0, 45.0]);
+        assert_eq!(
+            q.angles_deg,
+            vec![45.0, 0.0, -45.0, 90.0, 90.0, -45.0, 0.0, 45.0]
+        );
         assert_eq!(Layup::parse("[45/0/-45/90]s").unwrap(), q);
         assert_eq!(Layup::parse(" [ 45 / 0 / -45 / 90 ] S ").unwrap(), q);
         assert_eq!(Layup::parse("0").unwrap().angles_deg, vec![0.0]);
@@ -138,6 +141,9 @@ mod tests {
             assert!(e.contains("plate.layup_deg"), "{e}");
         }
         let long = vec!["0"; MAX_PLIES + 1].join(",");
-        assert!(Layup::parse(&long).unwrap_err().to_string().contains("at most"));
+        assert!(Layup::parse(&long)
+            .unwrap_err()
+            .to_string()
+            .contains("at most"));
     }
 }

@@ -28,10 +28,10 @@ pub mod plate;
 pub mod ply;
 
 pub use clt::Abd;
+pub use element::PlyElement;
 pub use error::{PlateError, Result};
 pub use hashin::{HashinPly, Mode, PlyState};
 pub use layup::Layup;
-pub use element::PlyElement;
 pub use plate::{Edges, Plate, PlateParams, PlateState};
 pub use ply::{PlyMaterial, Rotation};
 

@@ -131,7 +131,11 @@ impl PlateParams {
             if v.is_finite() && v >= lo && v <= hi {
                 Ok(())
             } else {
-                Err(PlateError::range(name, v, &format!("[{lo:e}, {hi:e}] {unit}")))
+                Err(PlateError::range(
+                    name,
+                    v,
+                    &format!("[{lo:e}, {hi:e}] {unit}"),
+                ))
             }
         };
         f("plate.length_x_m", self.length_x_m, ranges::LENGTH_M, "m")?;
@@ -170,7 +174,11 @@ impl PlateParams {
             "",
         )?;
         if !(self.dt_safety > ranges::DT_SAFETY.0 && self.dt_safety <= ranges::DT_SAFETY.1) {
-            return Err(PlateError::range("plate.dt_safety", self.dt_safety, "(0.05, 1]"));
+            return Err(PlateError::range(
+                "plate.dt_safety",
+                self.dt_safety,
+                "(0.05, 1]",
+            ));
         }
         self.ply.validate()?;
         Layup::parse(&self.layup_deg)
@@ -320,7 +328,11 @@ impl Plate {
             }
         }
         solid.set_loaded_nodes(&face.nodes);
-        let (ci, cj) = if params.quarter { (0, 0) } else { (nx / 2, ny / 2) };
+        let (ci, cj) = if params.quarter {
+            (0, 0)
+        } else {
+            (nx / 2, ny / 2)
+        };
         let center_top = (ci + sx * cj) as u32;
         let center_bottom = center_top + (s * nz) as u32;
         let m = solid.mesh();
@@ -383,7 +395,9 @@ impl Plate {
     /// read-outs (first damage, delamination onset) are updated.
     pub fn advance(&mut self, t_end: f64) -> Result<()> {
         if !t_end.is_finite() {
-            return Err(PlateError::Input(format!("advance to non-finite time {t_end}")));
+            return Err(PlateError::Input(format!(
+                "advance to non-finite time {t_end}"
+            )));
         }
         let span = t_end - self.solid.time();
         if span <= 0.0 {
@@ -408,9 +422,7 @@ impl Plate {
     fn update_damage_readouts(&mut self) {
         let t = self.solid.time();
         let force = self.interface_force();
-        if self.first_damage.is_none()
-            && self.solid.state().material.iter().any(|s| s.damaged())
-        {
+        if self.first_damage.is_none() && self.solid.state().material.iter().any(|s| s.damaged()) {
             self.first_damage = Some([t, force]);
         }
         // delamination onset at each interface (Brewer & Lagace 1988)
@@ -727,7 +739,9 @@ impl Plate {
 
     /// Restore a state taken from a plate with the same parameters.
     pub fn set_state(&mut self, st: PlateState) -> Result<()> {
-        if st.surface_f.len() != self.surface_f.len() || st.delaminated.len() != self.delaminated.len() {
+        if st.surface_f.len() != self.surface_f.len()
+            || st.delaminated.len() != self.delaminated.len()
+        {
             return Err(PlateError::Input("state of a different plate".into()));
         }
         self.solid

@@ -80,7 +80,10 @@ impl PlyMaterial {
     /// Read and validate a ply model file.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| {
-            PlateError::Input(format!("plate.material: cannot read {}: {e}", path.display()))
+            PlateError::Input(format!(
+                "plate.material: cannot read {}: {e}",
+                path.display()
+            ))
         })?;
         Self::from_toml(&text).map_err(|e| match e {
             PlateError::Input(m) => PlateError::Input(format!("{}: {m}", path.display())),
@@ -126,7 +129,13 @@ impl PlyMaterial {
             check_open(name, v, 0.0, f64::INFINITY, unit)?;
         }
         let nu21_max = (self.E1_Pa / self.E2_Pa).sqrt();
-        check_open("ply.nu12", self.nu12, -nu21_max, nu21_max, "(|nu12| < sqrt(E1/E2))")?;
+        check_open(
+            "ply.nu12",
+            self.nu12,
+            -nu21_max,
+            nu21_max,
+            "(|nu12| < sqrt(E1/E2))",
+        )?;
         let nu23 = self.nu23();
         if !(nu23 > -1.0 && nu23 < 1.0) {
             return Err(PlateError::range(

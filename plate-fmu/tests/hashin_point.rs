@@ -55,7 +55,10 @@ fn drive(model: &HashinPly, k: usize, sign: f64, eps_f: f64) -> Path {
             eps[b] -= db;
             it += 1;
         }
-        assert!(it <= 200, "lateral stress iteration did not converge at step {i}");
+        assert!(
+            it <= 200,
+            "lateral stress iteration did not converge at step {i}"
+        );
         st = trial;
         peak = peak.max(sign * sig[k]);
         for c in 0..3 {
@@ -74,7 +77,16 @@ fn drive(model: &HashinPly, k: usize, sign: f64, eps_f: f64) -> Path {
     }
 }
 
-fn check_mode(ply: &PlyMaterial, lc: f64, k: usize, sign: f64, mode: usize, x: f64, e: f64, g: f64) {
+fn check_mode(
+    ply: &PlyMaterial,
+    lc: f64,
+    k: usize,
+    sign: f64,
+    mode: usize,
+    x: f64,
+    e: f64,
+    g: f64,
+) {
     let model = HashinPly::new(ply, lc).unwrap();
     let kappa = model.strength_factors()[mode];
     let x_eff = kappa * x;
@@ -88,13 +100,35 @@ fn check_mode(ply: &PlyMaterial, lc: f64, k: usize, sign: f64, mode: usize, x: f
          W_d L_c / G - 1 = {g_point:+.2e} (model), {g_curve:+.2e} (curve), d = {:?}",
         p.final_d
     );
-    assert!(onset.abs() < 0.01, "mode {mode}: peak {} vs strength {x_eff}", p.peak);
-    assert!(g_point.abs() < 0.05, "mode {mode}: dissipated {} J/m^3 vs G/L_c = {}", p.dissipated, g / lc);
-    assert!(g_curve.abs() < 0.05, "mode {mode}: curve energy {} vs G/L_c {}", p.work - p.stored_end, g / lc);
-    assert!(p.final_d[mode] >= D_MAX * (1.0 - 1e-12), "mode {mode} not fully damaged: {:?}", p.final_d);
+    assert!(
+        onset.abs() < 0.01,
+        "mode {mode}: peak {} vs strength {x_eff}",
+        p.peak
+    );
+    assert!(
+        g_point.abs() < 0.05,
+        "mode {mode}: dissipated {} J/m^3 vs G/L_c = {}",
+        p.dissipated,
+        g / lc
+    );
+    assert!(
+        g_curve.abs() < 0.05,
+        "mode {mode}: curve energy {} vs G/L_c {}",
+        p.work - p.stored_end,
+        g / lc
+    );
+    assert!(
+        p.final_d[mode] >= D_MAX * (1.0 - 1e-12),
+        "mode {mode} not fully damaged: {:?}",
+        p.final_d
+    );
     for other in 0..4 {
         if other != mode {
-            assert_eq!(p.final_d[other], 0.0, "mode {mode} also damaged mode {other}: {:?}", p.final_d);
+            assert_eq!(
+                p.final_d[other], 0.0,
+                "mode {mode} also damaged mode {other}: {:?}",
+                p.final_d
+            );
         }
     }
 }

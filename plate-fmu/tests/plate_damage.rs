@@ -9,7 +9,7 @@
 
 use plate_fmu::{Abd, Edges, Layup, Plate, PlateParams, PlyMaterial};
 
-const A: f64 = 0.02;
+const A: f64 = 0.04;
 const T_PLY: f64 = 0.5e-3;
 const LAYUP: &str = "0,90,90,0";
 
@@ -31,34 +31,64 @@ fn first_damage_load(n: usize) -> (f64, usize) {
         quarter: true,
     })
     .unwrap();
-    let abd = Abd::new(&PlyMaterial::im7_8552(), &Layup::parse(LAYUP).unwrap(), T_PLY).unwrap();
+    let abd = Abd::new(
+        &PlyMaterial::im7_8552(),
+        &Layup::parse(LAYUP).unwrap(),
+        T_PLY,
+    )
+    .unwrap();
     let f11 = abd.navier_frequency(A, A, 1, 1).unwrap();
     p.set_mass_damping(4.0 * std::f64::consts::PI * f11);
     let period = 1.0 / f11;
-    // ramp the pressure at 1 MPa per period until the first damage
-    let rate = 1e6 / period;
-    let quarter_area = A * A / 4.0;
+    // parabolic patch weights on the quadrant's surface nodes
+    let nn = p.surface_node_count();
+    let mut x = vec![0.0; 3 * nn];
+    p.surface_positions(&mut x);
+    let c = 8e-3;
+    let w: Vec<f64> = (0..nn)
+        .map(|k| {
+            let r2 = x[3 * k] * x[3 * k] + x[3 * k + 1] * x[3 * k + 1];
+            // nodes on the symmetry planes carry half (quarter at the centre)
+            let sym = if x[3 * k] == 0.0 { 0.5 } else { 1.0 }
+                * if x[3 * k + 1] == 0.0 { 0.5 } else { 1.0 };
+            (1.0 - r2 / (c * c)).max(0.0) * sym
+        })
+        .collect();
+    let wsum: f64 = w.iter().sum();
+    // ramp the quarter's force at 200 N per period until the first damage
+    let rate = 200.0 / period;
     let dt = period / 20.0;
     let mut t = 0.0;
+    let mut f = vec![0.0; 3 * nn];
     while p.first_damage().is_none() {
         t += dt;
-        p.set_load(rate * t * quarter_area).unwrap();
+        for k in 0..nn {
+            f[3 * k + 2] = -rate * t * w[k] / wsum;
+        }
+        p.set_surface_forces(&f).unwrap();
         p.advance(t).unwrap();
-        assert!(t < 80.0 * period, "no damage up to {} Pa", rate * t);
+        assert!(t < 80.0 * period, "no damage up to {} N", rate * t);
     }
     let [_, force] = p.first_damage().unwrap();
     let ply = (0..4)
         .find(|&k| p.damage_map(k).iter().any(|&d| d > 0.0))
         .unwrap();
-    (force / quarter_area, ply)
+    // the first damage is in the field (at the centre), not at a support
+    let map = p.damage_map(ply);
+    let first = (0..map.len()).find(|&c| map[c] > 0.0).unwrap();
+    assert!(
+        first % n < n / 2 && first / n < n / 2,
+        "first damage at cell {first} (near a support)"
+    );
+    (4.0 * force, ply)
 }
 
 #[test]
 fn first_damage_load_is_mesh_independent() {
-    let (q1, ply1) = first_damage_load(8);
-    let (q2, ply2) = first_damage_load(16);
+    let (q1, ply1) = first_damage_load(16);
+    let (q2, ply2) = first_damage_load(32);
     println!(
-        "first damage: {q1:.4e} Pa (1.25 mm, ply {ply1}), {q2:.4e} Pa (0.625 mm, ply {ply2}); change {:+.2} %",
+        "first damage at a total force of {q1:.1} N (1.25 mm, ply {ply1}), {q2:.1} N (0.625 mm, ply {ply2}); change {:+.2} %",
         100.0 * (q2 / q1 - 1.0)
     );
     assert_eq!(ply1, ply2, "first damage in different plies");

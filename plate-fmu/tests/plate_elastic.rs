@@ -40,7 +40,12 @@ fn plate(n: usize) -> Plate {
 }
 
 fn abd() -> Abd {
-    Abd::new(&PlyMaterial::im7_8552(), &Layup::parse(LAYUP).unwrap(), T_PLY).unwrap()
+    Abd::new(
+        &PlyMaterial::im7_8552(),
+        &Layup::parse(LAYUP).unwrap(),
+        T_PLY,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -57,12 +62,19 @@ fn static_center_deflection_matches_navier() {
     let steps = 120;
     for k in 1..=steps {
         let t = 3.0 * period * k as f64 / steps as f64;
-        p.set_load(q0 * quarter_area * (t / period).min(1.0)).unwrap();
+        p.set_load(q0 * quarter_area * (t / period).min(1.0))
+            .unwrap();
         p.advance(t).unwrap();
     }
     let w = p.center_deflection();
-    println!("static: w_fe = {w:.5e} m, Navier = {w_navier:.5e} m, ratio {:.4}", w / w_navier);
-    assert!((w / w_navier - 1.0).abs() < 0.03, "w_fe {w} vs Navier {w_navier}");
+    println!(
+        "static: w_fe = {w:.5e} m, Navier = {w_navier:.5e} m, ratio {:.4}",
+        w / w_navier
+    );
+    assert!(
+        (w / w_navier - 1.0).abs() < 0.03,
+        "w_fe {w} vs Navier {w_navier}"
+    );
 }
 
 #[test]
@@ -92,6 +104,12 @@ fn fundamental_frequency_matches_clt() {
     assert!(crossings.len() >= 2, "{crossings:?}");
     let f_fe = 1.0 / crossings[1];
     let f_half = 0.5 / crossings[0];
-    println!("frequency: FE {f_fe:.1} Hz (from T/2: {f_half:.1}), CLT {f11:.1} Hz, ratio {:.4}", f_fe / f11);
-    assert!((f_fe / f11 - 1.0).abs() < 0.03, "FE {f_fe} Hz vs CLT {f11} Hz");
+    println!(
+        "frequency: FE {f_fe:.1} Hz (from T/2: {f_half:.1}), CLT {f11:.1} Hz, ratio {:.4}",
+        f_fe / f11
+    );
+    assert!(
+        (f_fe / f11 - 1.0).abs() < 0.03,
+        "FE {f_fe} Hz vs CLT {f11} Hz"
+    );
 }

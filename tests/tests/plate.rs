@@ -42,7 +42,13 @@ fn coupled_impulse_and_energy_balance() {
         t["plate.damaged_area_m2"],
         t["plate.first_damage_time_s"]
     );
-    assert!(impulse > 0.1 * num(&s, "momentum_Ns"), "little impulse: {s}");
-    assert!(((p + r) / impulse - 1.0).abs() < 0.02, "{impulse} vs {p} + {r}");
+    assert!(
+        impulse > 0.1 * num(&s, "momentum_Ns"),
+        "little impulse: {s}"
+    );
+    assert!(
+        ((p + r) / impulse - 1.0).abs() < 0.02,
+        "{impulse} vs {p} + {r}"
+    );
     assert!(e < 0.02, "energy balance error {e}");
 }
