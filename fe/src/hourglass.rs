@@ -164,7 +164,8 @@ pub fn enhanced_hourglass_stiffness(
         let piv = (col..NB)
             .max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))
             .unwrap_or(col);
-        if !(m[piv][col].abs() > 1e-12 * scale) {
+        let pivot = m[piv][col].abs();
+        if pivot.is_nan() || pivot <= 1e-12 * scale {
             return Err("singular incompatible-mode stiffness".into());
         }
         m.swap(col, piv);

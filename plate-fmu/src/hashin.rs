@@ -436,7 +436,7 @@ mod tests {
         let s = h.stress_ply(&eps, &mut st);
         assert_eq!(st.d, [0.0; 4]);
         assert_eq!(st.dissipated, 0.0);
-        assert!(st.r.iter().all(|&r| r > 0.0 || r == 0.0) && st.r[0] < 1.0);
+        assert!(st.r.iter().all(|&r| r >= 0.0) && st.r[0] < 1.0);
         let c = p.stiffness();
         let e = eng(&eps);
         let want = crate::ply::mat_vec(&c, &e);
