@@ -22,9 +22,11 @@ use crate::layup::Layup;
 use crate::plate::{ranges, Edges, Plate, PlateParams, PlateState};
 use crate::ply::PlyMaterial;
 
-/// Build-time configuration of plate.fmu (`resources/config.toml`).
+/// Build-time configuration of plate.fmu (`resources/config.toml`),
+/// checked when read (a bad layup, edge name or material is refused when
+/// the FMU is built, with the field named).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+#[serde(default, deny_unknown_fields, try_from = "RawPlateConfig")]
 pub struct PlateConfig {
     /// Stacking sequence, top (impacted) ply first (`plate.layup_deg`).
     pub layup_deg: String,
@@ -39,6 +41,51 @@ pub struct PlateConfig {
     pub elements_per_ply: usize,
     /// Hashin damage on.
     pub damage: bool,
+}
+
+/// [`PlateConfig`] as written, before its check.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct RawPlateConfig {
+    layup_deg: String,
+    edges: String,
+    material: PlyMaterial,
+    elements_x: usize,
+    elements_y: usize,
+    elements_per_ply: usize,
+    damage: bool,
+}
+
+impl Default for RawPlateConfig {
+    fn default() -> Self {
+        let c = PlateConfig::default();
+        RawPlateConfig {
+            layup_deg: c.layup_deg,
+            edges: c.edges,
+            material: c.material,
+            elements_x: c.elements_x,
+            elements_y: c.elements_y,
+            elements_per_ply: c.elements_per_ply,
+            damage: c.damage,
+        }
+    }
+}
+
+impl TryFrom<RawPlateConfig> for PlateConfig {
+    type Error = String;
+    fn try_from(r: RawPlateConfig) -> Result<Self, String> {
+        let c = PlateConfig {
+            layup_deg: r.layup_deg,
+            edges: r.edges,
+            material: r.material,
+            elements_x: r.elements_x,
+            elements_y: r.elements_y,
+            elements_per_ply: r.elements_per_ply,
+            damage: r.damage,
+        };
+        c.validate().map_err(|e| e.to_string())?;
+        Ok(c)
+    }
 }
 
 impl Default for PlateConfig {
@@ -586,5 +633,46 @@ impl FmuModel for PlateModel {
                     .map_err(to_model_error)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn config_errors_name_the_field() {
+        let e = toml::from_str::<PlateConfig>("layup_deg = \"0,95\"").unwrap_err();
+        assert!(e.to_string().contains("plate.layup_deg"), "{e}");
+        let e = toml::from_str::<PlateConfig>("edges = \"pinned\"").unwrap_err();
+        assert!(e.to_string().contains("plate.edges"), "{e}");
+        let e = toml::from_str::<PlateConfig>("elements_x = 7").unwrap_err();
+        assert!(e.to_string().contains("plate.elements_x"), "{e}");
+        let c: PlateConfig = toml::from_str("layup_deg = \"[0/90]s\"").unwrap();
+        assert_eq!(c.layup_deg, "[0/90]s");
+        // the variable table sizes the per-ply output by the layup
+        let (t, ids) = table(&c);
+        assert_eq!(t.get(ids.damaged_ply_mode).len, 16);
+        assert_eq!(t.get(ids.surface_x).len, 3 * 61 * 41);
+    }
+
+    #[test]
+    fn state_round_trip_continues_bit_for_bit() {
+        let cfg: PlateConfig =
+            toml::from_str("layup_deg = \"0,90\"\nelements_x = 4\nelements_y = 4").unwrap();
+        let mut m = PlateModel::new(cfg.clone()).unwrap();
+        let mut io = Io::new(&PlateModel::info(&cfg).variables);
+        io.set_real(m.ids.load, 1e3);
+        m.setup(&mut io).unwrap();
+        m.step(0.0, 1e-6, &mut io).unwrap();
+        let saved = m.save().unwrap();
+        m.step(1e-6, 1e-6, &mut io).unwrap();
+        let a = io.real(m.ids.deflection);
+        let mut fresh = PlateModel::new(cfg).unwrap();
+        fresh.restore(&saved).unwrap();
+        let mut io2 = io.clone();
+        fresh.step(1e-6, 1e-6, &mut io2).unwrap();
+        assert_eq!(a.to_bits(), io2.real(fresh.ids.deflection).to_bits());
+        assert!(a != 0.0);
     }
 }
