@@ -120,11 +120,11 @@ def read_ssd(path):
     return comps, conns
 
 
-def jacobi(fmu_dir, run_dir):
+def jacobi(fmu_dir, run_dir, record=("projectile.contact.force_N", "sensor.gauge.force_N")):
     """Couple the units of `fmu_dir/system.ssd` with fixed-step Jacobi, using the
     parameters and coupling settings `hail run` recorded in `run_dir/parameters.json`.
-    Returns (times, {unit.var: values}) of every connection source plus the
-    scalar outputs of interest."""
+    Returns (times, rows, names): the scalar outputs `record` ("unit.variable")
+    sampled after every step."""
     fmu_dir = Path(fmu_dir)
     setup = json.loads((Path(run_dir) / "parameters.json").read_text())
     comps, conns = read_ssd(fmu_dir / "system.ssd")
@@ -133,7 +133,7 @@ def jacobi(fmu_dir, run_dir):
     multiple = setup["coupling"]["multiples"]
     end = setup["run"]["end_time_s"]
     n_steps = int(round(end / h))
-    record = ["projectile.contact.force_N", "sensor.gauge.force_N"]
+    record = list(record)
     try:
         for name, u in units.items():
             u.instantiate()

@@ -47,3 +47,28 @@ def test_plate_variables_and_config(plate_fmus, version):
     assert 'layup_deg = "45,0,-45,90,90,-45,0,45"' in cfg
     assert 'edges = "clamped"' in cfg
     assert 'name = "IM7/8552"' in cfg
+
+
+def test_fmpy_coupled_plate_gives_hails_center_deflection(tmp_path):
+    """projectile.fmu + plate.fmu coupled by fmpy (Jacobi, the FMUs and
+    parameters of a `hail run`) end with the centre deflection, contact force
+    and plate momentum that `hail` reports (1 %)."""
+    import numpy as np
+    from conftest import read_summary
+    from fmu_tools import jacobi
+
+    out = tmp_path / "run"
+    run_hail("run", "models/scenarios/plate-reference.toml", "--out", out, "--quiet",
+             "--set", "projectile.spacing_m=0.005", "--set", "run.end_time_s=1e-4",
+             "--set", "coupling.algorithm=jacobi",
+             "--set", "target.plate.length_x_m=0.08", "--set", "target.plate.length_y_m=0.08",
+             "--set", "target.plate.elements_x=16", "--set", "target.plate.elements_y=16",
+             "--set", 'target.plate.layup_deg="0,90,90,0"', "--set", "output.figures=false")
+    s = read_summary(out)
+    names = ["plate.plate.center_deflection_m", "plate.plate.momentum_Ns", "projectile.contact.force_N"]
+    times, rows, names = jacobi(out / "fmus", out, record=names)
+    w = rows[-1, 0]
+    assert abs(s["target_outputs"]["plate.center_deflection_m"]) > 0
+    assert w == pytest.approx(s["target_outputs"]["plate.center_deflection_m"], rel=0.01)
+    assert rows[-1, 1] == pytest.approx(s["target_outputs"]["plate.momentum_Ns"], rel=0.01)
+    assert np.max(rows[:, 2]) == pytest.approx(s["peak_contact_force_N"], rel=0.01)
