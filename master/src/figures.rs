@@ -313,6 +313,54 @@ pub fn pressure_map_figure(dir: &Path, inp: &FigureInputs) -> Result<PathBuf> {
     Ok(out)
 }
 
+/// One damage map per ply of a plate, `damage_ply<k>.png` (ply 1 on top):
+/// `map` holds the largest damage of any mode per ply and cell (ply-major,
+/// row-major in x from `-lx/2, -ly/2`), `nx x ny` cells over `lx x ly` (m).
+pub fn damage_map_figures(
+    dir: &Path,
+    map: &[f64],
+    nx: usize,
+    ny: usize,
+    lx: f64,
+    ly: f64,
+) -> Result<Vec<String>> {
+    let per = nx * ny;
+    if per == 0 || map.len() % per != 0 {
+        return Err(Error::io(
+            dir,
+            std::io::Error::other(format!(
+                "damage map of {} values for {nx} x {ny} cells",
+                map.len()
+            )),
+        ));
+    }
+    let x: Vec<f64> = (0..=nx)
+        .map(|i| (-0.5 * lx + lx * i as f64 / nx as f64) * 1e3)
+        .collect();
+    let y: Vec<f64> = (0..=ny)
+        .map(|j| (-0.5 * ly + ly * j as f64 / ny as f64) * 1e3)
+        .collect();
+    let mut written = Vec::new();
+    for k in 0..map.len() / per {
+        let values: Vec<Vec<f64>> = (0..ny)
+            .map(|j| map[k * per + j * nx..k * per + (j + 1) * nx].to_vec())
+            .collect();
+        let name = format!("damage_ply{}.png", k + 1);
+        plot::heat_map(
+            &dir.join(&name),
+            &format!("Ply {} (top = 1): largest Hashin damage at the end", k + 1),
+            "x (mm)",
+            "y (mm)",
+            &x,
+            &y,
+            &values,
+            "damage (-)",
+        )?;
+        written.push(name);
+    }
+    Ok(written)
+}
+
 /// What [`draw_run_figures`] did.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FiguresOutcome {

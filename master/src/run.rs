@@ -572,6 +572,19 @@ pub fn run_with(
     for r in [particles_ref, elements_ref].into_iter().flatten() {
         exec.watch(r);
     }
+    // the plate's damage map (any target offering plate.damage_map)
+    let damage_map_ref = target_name.and_then(|t| exec.var_ref(t, "plate.damage_map").ok());
+    let plate_size_refs: Vec<crate::cosim::VarRef> = target_name
+        .map(|t| {
+            ["plate.length_x_m", "plate.length_y_m"]
+                .iter()
+                .filter_map(|n| exec.var_ref(t, n).ok())
+                .collect()
+        })
+        .unwrap_or_default();
+    for r in damage_map_ref.iter().chain(plate_size_refs.iter()) {
+        exec.watch(*r);
+    }
     if let Some(t) = target_name {
         for name in &target_scalars {
             if let Ok(r) = exec.var_ref(t, name) {
@@ -701,6 +714,14 @@ pub fn run_with(
                 .collect()
         })
         .unwrap_or_default();
+    let damage_map: Option<Vec<f64>> = damage_map_ref.and_then(|r| match exec.value(r) {
+        crate::cosim::Values::Real(v) => Some(v.clone()),
+        _ => None,
+    });
+    let plate_size: Vec<f64> = plate_size_refs
+        .iter()
+        .map(|r| exec.value(*r).scalar())
+        .collect();
     let term = exec.terminate();
     if failure.is_none() {
         if let Err(e) = term {
@@ -768,6 +789,25 @@ pub fn run_with(
         figures::FiguresOutcome::default()
     };
     figure_errors.extend(drawn.errors);
+    let mut written = drawn.written;
+    if let (Some(map), true, [lx, ly]) = (
+        &damage_map,
+        f.output.figures != Some(false),
+        plate_size.as_slice(),
+    ) {
+        let cells = |k: &str| target_outputs.get(k).copied().unwrap_or(0.0) as usize;
+        match figures::damage_map_figures(
+            out,
+            map,
+            cells("plate.cells_x"),
+            cells("plate.cells_y"),
+            *lx,
+            *ly,
+        ) {
+            Ok(w) => written.extend(w),
+            Err(e) => figure_errors.push(format!("damage maps: {e}")),
+        }
+    }
     let band = figures::Csv::read(&out.join("forces.csv"))
         .ok()
         .and_then(|c| {
@@ -834,7 +874,7 @@ pub fn run_with(
         peak_gauge_force_50us_N: band_gauge.map(|p| p.0),
         mass_flow_peak_N: mf_peak,
         mass_flow_time_of_peak_s: f.projectile.gap_m / v + mf_time,
-        figures: drawn.written,
+        figures: written,
         figure_errors,
         pressure_map,
         vtk_series: pvd.is_file().then(|| "vtk/particles.pvd".to_string()),

@@ -155,6 +155,9 @@ struct Ids {
     first_delam_f: VarId,
     momentum: VarId,
     reaction: VarId,
+    damage_map: VarId,
+    cells_x: VarId,
+    cells_y: VarId,
     e_kin: VarId,
     e_strain: VarId,
     e_hg: VarId,
@@ -364,6 +367,23 @@ fn table(cfg: &PlateConfig) -> (VariableTable, Ids) {
             .unit("N.s")
             .describe("impulse of the support reactions on the plate so far, along +z")
             .id(),
+        damage_map: t
+            .real("plate.damage_map")
+            .output()
+            .len(nplies * nf)
+            .unit("1")
+            .describe("largest damage of any Hashin mode per ply (top first) and in-plane cell (row-major in x, from -x/2, -y/2)")
+            .id(),
+        cells_x: t
+            .real("plate.cells_x")
+            .output()
+            .describe("in-plane cells along x of plate.damage_map")
+            .id(),
+        cells_y: t
+            .real("plate.cells_y")
+            .output()
+            .describe("in-plane cells along y of plate.damage_map")
+            .id(),
         e_kin: t.real("energy.kinetic_J").output().unit("J").describe("kinetic energy").id(),
         e_strain: t.real("energy.strain_J").output().unit("J").describe("recoverable strain energy").id(),
         e_hg: t.real("energy.hourglass_J").output().unit("J").describe("hourglass (stabilisation) energy").id(),
@@ -505,6 +525,14 @@ impl PlateModel {
         io.set_real(i.first_delam_t, t);
         io.set_real(i.first_delam_f, f);
         io.set_real(i.momentum, -p.momentum()[2]);
+        let (cx, cy) = p.cells();
+        io.set_real(i.cells_x, cx as f64);
+        io.set_real(i.cells_y, cy as f64);
+        let per = cx * cy;
+        let out = io.reals_mut(i.damage_map);
+        for k in 0..p.layup().len() {
+            out[k * per..(k + 1) * per].copy_from_slice(&p.damage_map(k));
+        }
         io.set_real(i.reaction, p.reaction_impulse()[2]);
         let e = p.energies();
         io.set_real(i.e_kin, e.kinetic);
