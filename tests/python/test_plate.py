@@ -16,8 +16,11 @@ def plate_fmus(tmp_path_factory):
     out = {}
     for version in (2, 3):
         d = tmp_path_factory.mktemp(f"plate-fmi{version}")
+        # a coarse mesh: validation checks the structure, and FMI 2 spells
+        # every array element as its own variable
         run_hail("fmu", "build", "--out", d, "--fmi", version,
-                 "--scenario", ROOT / "models/scenarios/plate-reference.toml")
+                 "--scenario", ROOT / "models/scenarios/plate-reference.toml",
+                 "--set", "target.plate.elements_x=16", "--set", "target.plate.elements_y=16")
         out[version] = d
     return out
 
