@@ -53,6 +53,10 @@ pub(super) fn build_or_reuse(case: &Case, scenario: &Scenario, opts: &RunOptions
             SystemStructure::read(&dir.join("system.ssd"))?,
             Some("sensor"),
         ),
+        "composite-plate" => (
+            SystemStructure::read(&dir.join("system.ssd"))?,
+            Some("plate"),
+        ),
         "fmu" => (user_target(&dir, scenario, opts)?, Some("target")),
         // Rigid wall: the projectile alone; interface arrays unused.
         _ => (rigid_wall_system(), None),

@@ -35,6 +35,18 @@ pub(super) struct Units {
     energy_balance: Vec<(String, String, f64)>,
     particles_var: Option<(String, String)>,
     elements_var: Option<(String, String)>,
+    /// The target's scalar Real outputs (energies aside: energy.csv has
+    /// them), recorded at the end in summary.json `target_outputs`.
+    target_scalars: Vec<String>,
+}
+
+/// What is read from the target at the end of a run: its scalar outputs,
+/// and a plate's damage map and size (any target offering them).
+#[derive(Debug, Default)]
+pub(super) struct TargetRefs {
+    pub scalars: Vec<(String, VarRef)>,
+    pub damage_map: Option<VarRef>,
+    pub plate_size: Vec<VarRef>,
 }
 
 /// The observers of a run.
@@ -79,6 +91,7 @@ pub(super) struct Running {
     pub exec: Execution,
     pub observers: Observers,
     pub counts: Counts,
+    pub target_refs: TargetRefs,
 }
 
 /// Check the system against the model descriptions, instantiate every
@@ -105,6 +118,7 @@ pub(super) fn instantiate(case: &Case, scenario: &Scenario, fmus: Fmus) -> Resul
         energy_balance: Vec::new(),
         particles_var: None,
         elements_var: None,
+        target_scalars: Vec::new(),
     };
     for (n, fmu) in &opened {
         let md = fmu.model_description();
@@ -119,6 +133,19 @@ pub(super) fn instantiate(case: &Case, scenario: &Scenario, fmus: Fmus) -> Resul
                 first_var(md, vars::PARTICLES).map(|v| (n.clone(), v.to_string()));
         } else {
             units.elements_var = first_var(md, vars::ELEMENTS).map(|v| (n.clone(), v.to_string()));
+        }
+        if Some(n.as_str()) == target {
+            units.target_scalars = md
+                .variables
+                .iter()
+                .filter(|v| {
+                    v.ty == VarType::Real
+                        && v.len == 1
+                        && matches!(v.causality, Causality::Output)
+                        && !v.name.starts_with(vars::ENERGY_PREFIX)
+                })
+                .map(|v| v.name.clone())
+                .collect();
         }
     }
     let mut record = RunRecord {
@@ -137,6 +164,7 @@ pub(super) fn instantiate(case: &Case, scenario: &Scenario, fmus: Fmus) -> Resul
         let params = match name.as_str() {
             "projectile" => mapping::projectile_params(scenario),
             "sensor" => mapping::sensor_params(scenario),
+            "plate" => mapping::plate_params(scenario),
             _ => Ok(Vec::new()),
         }
         .map_err(|m| Error::fmu(slave.fmu().path(), m))?;
@@ -222,6 +250,27 @@ pub(super) fn initialise(
     for r in [particles_ref, elements_ref].into_iter().flatten() {
         exec.watch(r);
     }
+    let mut target_refs = TargetRefs::default();
+    if let Some(t) = units.target {
+        target_refs.scalars = units
+            .target_scalars
+            .iter()
+            .filter_map(|n| exec.var_ref(t, n).ok().map(|r| (n.clone(), r)))
+            .collect();
+        target_refs.damage_map = exec.var_ref(t, "plate.damage_map").ok();
+        target_refs.plate_size = ["plate.length_x_m", "plate.length_y_m"]
+            .iter()
+            .filter_map(|n| exec.var_ref(t, n).ok())
+            .collect();
+    }
+    let watched = target_refs.scalars.iter().map(|(_, r)| *r);
+    for r in watched
+        .chain(target_refs.damage_map)
+        .chain(target_refs.plate_size.iter().copied())
+        .collect::<Vec<_>>()
+    {
+        exec.watch(r);
+    }
 
     exec.initialize(0, Some(f.run.end_time_s)).map_err(input)?;
     let count = |r: Option<VarRef>, exec: &Execution| {
@@ -250,6 +299,7 @@ pub(super) fn initialise(
         exec,
         observers,
         counts,
+        target_refs,
     })
 }
 

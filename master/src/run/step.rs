@@ -2,6 +2,7 @@
 //! observers, writing checkpoints when due, until the end, a failure or a
 //! stop request (Ctrl-C); then terminate the units and close the files.
 
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
 
 use super::before_stepping;
@@ -21,13 +22,20 @@ pub(super) struct Stepped {
     pub pressure_map: Option<String>,
     /// Problems with optional outputs (the run is not failed by them).
     pub output_errors: Vec<String>,
+    /// The target's scalar outputs at the end, by variable name.
+    pub target_outputs: BTreeMap<String, f64>,
+    /// A plate's damage map and size `[lx, ly]` at the end.
+    pub damage_map: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Step from where the execution stands (0, or a checkpoint's tick) to
 /// `case.n_steps`.
 pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Result<Stepped> {
     let Running {
-        exec, observers, ..
+        exec,
+        observers,
+        target_refs,
+        ..
     } = run;
     let n_steps = case.n_steps;
     let start_tick = exec.ticks();
@@ -81,6 +89,22 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    let target_outputs = target_refs
+        .scalars
+        .iter()
+        .map(|(n, r)| (n.clone(), exec.value(*r).scalar()))
+        .collect();
+    let damage_map = target_refs.damage_map.and_then(|r| match exec.value(r) {
+        crate::cosim::Values::Real(v) => Some((
+            v.clone(),
+            target_refs
+                .plate_size
+                .iter()
+                .map(|r| exec.value(*r).scalar())
+                .collect(),
+        )),
+        _ => None,
+    });
     let term = exec.terminate();
     if failure.is_none() {
         failure = term.err();
@@ -103,6 +127,8 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
         interrupted,
         pressure_map,
         output_errors,
+        target_outputs,
+        damage_map,
     })
 }
 

@@ -2,6 +2,7 @@
 //! the `INCOMPLETE` marker of an incomplete run and `DIR/summary.json`,
 //! written last (temp file, then rename).
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -102,6 +103,11 @@ pub struct Summary {
     /// rounded up to a whole base step).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
+    /// Final values of the target's scalar outputs (the plate's centre
+    /// deflection, damaged areas, first-damage time and force, momentum,
+    /// support impulse, ...), by FMU variable name.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub target_outputs: BTreeMap<String, f64>,
 }
 
 /// Summarise a stepped run: figures, peaks, `INCOMPLETE`, `summary.json`.
@@ -119,12 +125,15 @@ pub(super) fn summarise(
         exec,
         observers,
         counts,
+        ..
     } = running;
     let Stepped {
         failure,
         interrupted,
         pressure_map,
         output_errors,
+        target_outputs,
+        damage_map,
     } = stepped;
     let stats = observers.summary.stats.clone();
     let failure_info = failure.as_ref().map(|e| match e {
@@ -173,6 +182,23 @@ pub(super) fn summarise(
     };
     let mut figure_errors = output_errors;
     figure_errors.extend(drawn.errors);
+    let mut written = drawn.written;
+    if let (Some((map, size)), true) = (&damage_map, f.output.figures != Some(false)) {
+        let cells = |k: &str| target_outputs.get(k).copied().unwrap_or(0.0) as usize;
+        if let [lx, ly] = size.as_slice() {
+            match figures::damage_map_figures(
+                out,
+                map,
+                cells("plate.cells_x"),
+                cells("plate.cells_y"),
+                *lx,
+                *ly,
+            ) {
+                Ok(w) => written.extend(w),
+                Err(e) => figure_errors.push(format!("damage maps: {e}")),
+            }
+        }
+    }
     let (band_contact, band_gauge) = band_peaks(&out.join("forces.csv"));
     let wall_time_s = wall.elapsed().as_secs_f64();
     let summary = Summary {
@@ -222,7 +248,7 @@ pub(super) fn summarise(
         peak_gauge_force_50us_N: band_gauge.map(|p| p.0),
         mass_flow_peak_N: mf_peak,
         mass_flow_time_of_peak_s: f.projectile.gap_m / v + mf_time,
-        figures: drawn.written,
+        figures: written,
         figure_errors,
         pressure_map,
         vtk_series: out
@@ -232,6 +258,7 @@ pub(super) fn summarise(
             .then(|| "vtk/particles.pvd".to_string()),
         vtk_snapshots: vtk_snapshots(&out.join("vtk")),
         notes: scenario.notes.clone(),
+        target_outputs,
     };
     if summary.incomplete {
         let marker = out.join("INCOMPLETE");
