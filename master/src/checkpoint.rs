@@ -17,7 +17,8 @@
 //! restores the value buffers and connection state, cuts `forces.csv`,
 //! `energy.csv` and `pressure_map.csv` back to their length at the
 //! checkpoint and appends. The resumed run's `forces.csv`, `energy.csv`
-//! and `summary.json` (but `wall_time_s`) are bit for bit those of an
+//! and `summary.json` (but the timings `wall_time_s`,
+//! `particle_steps_per_s_per_core`) are bit for bit those of an
 //! uninterrupted run (tests/checkpoint.rs).
 //!
 //! A completed run removes its checkpoint; a new `hail run` into the same

@@ -57,6 +57,7 @@
 //! - [`memory`]: refuse scenarios that cannot fit in memory (exit 2).
 //! - [`study`]: `hail study` (one-at-a-time parametric study,
 //!   `sensitivity.csv`, `tornado.png`).
+pub mod bench;
 pub mod checkpoint;
 pub mod cosim;
 pub mod error;

@@ -122,6 +122,31 @@ enum Cmd {
         #[arg(long, value_enum, default_value = "2")]
         fmi: Fmi,
     },
+    /// Throughput over a whole impact (rigid wall, 0.8 ms) for 1 and 2
+    /// threads and three resolutions: a JSON list of entries (spacing_m,
+    /// particles, threads, particle_steps_per_s_per_core,
+    /// neighbour_visits_per_s_per_core, neighbours_mean,
+    /// element_updates_per_s, master_overhead_fraction, peak_memory_bytes).
+    Bench {
+        /// One small resolution (4.17 mm), 1 and 2 threads: under a minute.
+        #[arg(long)]
+        quick: bool,
+        /// Write the JSON list here (default: print it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The scenario to run at each point.
+        #[arg(long, default_value = "models/scenarios/rigid-wall.toml")]
+        scenario: PathBuf,
+        /// Particle spacings (m), comma separated, instead of the defaults.
+        #[arg(long, value_delimiter = ',')]
+        spacings: Vec<f64>,
+        /// Thread counts, comma separated (default 1,2).
+        #[arg(long, value_delimiter = ',')]
+        threads: Vec<usize>,
+        /// Keep the run directories here (default: a temporary directory, removed).
+        #[arg(long)]
+        keep: Option<PathBuf>,
+    },
     /// Write DIR/report.md (and with --html DIR/report.html) for a run directory.
     Report {
         /// Run directory (the --out of `hail run`).
@@ -264,6 +289,81 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 b.surface_nodes,
                 b.surface_facets
             );
+            Ok(0)
+        }
+        Cmd::Bench {
+            quick,
+            out,
+            scenario,
+            spacings,
+            threads,
+            keep,
+        } => {
+            let exe = std::env::current_exe().context("locating the hail executable")?;
+            let work = keep.clone().unwrap_or_else(|| {
+                std::env::temp_dir().join(format!("hail-bench-{}", std::process::id()))
+            });
+            let mut opt = hail::bench::BenchOptions::new(exe, quick, work.clone());
+            opt.scenario = scenario;
+            if !spacings.is_empty() {
+                opt.spacings = spacings;
+            }
+            if !threads.is_empty() {
+                opt.threads = threads;
+            }
+            if let Some(bad) = opt.spacings.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+                anyhow::bail!(hail::Error::Scenario {
+                    origin: "--spacings".into(),
+                    field: "projectile.spacing_m".into(),
+                    message: format!("{bad}: must be finite and > 0 (m)"),
+                });
+            }
+            if let Some(bad) = opt.threads.iter().find(|t| **t == 0 || **t > 1024) {
+                anyhow::bail!(hail::Error::Scenario {
+                    origin: "--threads".into(),
+                    field: "run.threads".into(),
+                    message: format!("{bad}: must be in 1..=1024"),
+                });
+            }
+            eprintln!(
+                "{:>8} {:>9} {:>7} {:>14} {:>14} {:>6} {:>9} {:>9} {:>9}",
+                "dx (mm)",
+                "particles",
+                "threads",
+                "p-steps/s/core",
+                "visits/s/core",
+                "nbrs",
+                "master %",
+                "peak MiB",
+                "wall (s)"
+            );
+            let res = hail::bench::run_bench(&opt, |e| {
+                eprintln!(
+                    "{:>8.3} {:>9} {:>7} {:>14.3e} {:>14.3e} {:>6.1} {:>9.2} {:>9.0} {:>9.1}",
+                    e.spacing_m * 1e3,
+                    e.particles,
+                    e.threads,
+                    e.particle_steps_per_s_per_core,
+                    e.neighbour_visits_per_s_per_core,
+                    e.neighbours_mean,
+                    100.0 * e.master_overhead_fraction,
+                    e.peak_memory_bytes.unwrap_or(0) as f64 / 1048576.0,
+                    e.wall_time_s
+                )
+            });
+            if keep.is_none() {
+                let _ = std::fs::remove_dir_all(&work);
+            }
+            let entries = res?;
+            let json = serde_json::to_string_pretty(&entries)?;
+            match out {
+                Some(p) => {
+                    std::fs::write(&p, json + "\n")
+                        .with_context(|| format!("writing {}", p.display()))?;
+                    eprintln!("wrote {}", p.display());
+                }
+                None => println!("{json}"),
+            }
             Ok(0)
         }
         Cmd::ScenarioDoc => {

@@ -168,6 +168,12 @@ pub mod vars {
     pub const INTERFACE_FORCE: &str = "interface.force_N";
     /// Optional projectile outputs recorded in summary.json when present.
     pub const PARTICLES: &[&str] = &["particles.count", "sph.particles", "particles"];
+    /// Optional projectile output: SPH steps taken (summary.json `projectile_steps`).
+    pub const SPH_STEPS: &[&str] = &["sph.steps"];
+    /// Optional projectile output: mean neighbours in the kernel support.
+    pub const SPH_NEIGHBOURS: &[&str] = &["sph.neighbours_mean"];
+    /// Optional projectile output: its worker threads (for the per-core throughput).
+    pub const SPH_THREADS: &[&str] = &["sph.threads"];
     /// Optional sensor outputs/parameters recorded as the element count.
     pub const ELEMENTS: &[&str] = &["elements", "bar.elements"];
     /// Prefix of energy outputs (`energy.*_J`).

@@ -187,6 +187,15 @@ pub fn check(s: &Scenario) -> Result<Option<String>> {
     Ok(None)
 }
 
+/// Peak resident set size of this process so far (`VmHWM` of
+/// `/proc/self/status`), bytes; `None` where that file does not exist.
+pub fn peak_resident_bytes() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

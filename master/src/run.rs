@@ -119,6 +119,18 @@ pub struct Summary {
     pub surface_nodes: Option<u64>,
     pub steps: u64,
     pub wall_time_s: f64,
+    /// SPH steps the projectile took since t = 0 (its `sph.steps` output).
+    pub projectile_steps: Option<u64>,
+    /// particles x SPH steps of this process / wall time of the stepping
+    /// loop / the projectile's threads: the run's own SPH throughput.
+    pub particle_steps_per_s_per_core: Option<f64>,
+    /// Mean neighbours within the kernel support per particle and SPH step.
+    pub neighbours_mean: Option<f64>,
+    /// Fraction of the stepping loop's wall time spent outside the units'
+    /// doStep calls (exchange, observers, CSV): the master's overhead.
+    pub master_overhead_fraction: Option<f64>,
+    /// Peak resident memory of the run's process (VmHWM, Linux), bytes.
+    pub peak_memory_bytes: Option<u64>,
     /// Peak of the 50 us moving average of the contact force (N) and its
     /// time: the peak a pressure bar can transmit (the raw peak above
     /// carries few-microsecond SPH spikes). `None` for runs shorter than
@@ -389,6 +401,7 @@ pub fn run_with(
     let mut energy_cols: Vec<(String, String)> = Vec::new();
     let mut energy_balance: Vec<(String, String, f64)> = Vec::new();
     let mut particles_var = None;
+    let (mut sph_steps_var, mut sph_threads_var, mut sph_nbr_var) = (None, None, None);
     let mut elements_var = None;
     for (n, fmu) in &opened {
         let md = fmu.model_description();
@@ -400,6 +413,9 @@ pub fn run_with(
         }
         if n == "projectile" {
             particles_var = first_var(md, vars::PARTICLES).map(|v| (n.clone(), v.to_string()));
+            sph_steps_var = first_var(md, vars::SPH_STEPS).map(|v| (n.clone(), v.to_string()));
+            sph_threads_var = first_var(md, vars::SPH_THREADS).map(|v| (n.clone(), v.to_string()));
+            sph_nbr_var = first_var(md, vars::SPH_NEIGHBOURS).map(|v| (n.clone(), v.to_string()));
         } else {
             elements_var = first_var(md, vars::ELEMENTS).map(|v| (n.clone(), v.to_string()));
         }
@@ -539,7 +555,19 @@ pub fn run_with(
     summary_obs.start(&mut exec)?;
     let particles_ref = particles_var.and_then(|(s, v)| exec.var_ref(&s, &v).ok());
     let elements_ref = elements_var.and_then(|(s, v)| exec.var_ref(&s, &v).ok());
-    for r in [particles_ref, elements_ref].into_iter().flatten() {
+    let sph_steps_ref = sph_steps_var.and_then(|(s, v)| exec.var_ref(&s, &v).ok());
+    let sph_threads_ref = sph_threads_var.and_then(|(s, v)| exec.var_ref(&s, &v).ok());
+    let sph_nbr_ref = sph_nbr_var.and_then(|(s, v)| exec.var_ref(&s, &v).ok());
+    for r in [
+        particles_ref,
+        elements_ref,
+        sph_steps_ref,
+        sph_threads_ref,
+        sph_nbr_ref,
+    ]
+    .into_iter()
+    .flatten()
+    {
         exec.watch(r);
     }
 
@@ -613,6 +641,11 @@ pub fn run_with(
         b
     });
     let mut failure: Option<Error> = None;
+    let loop_start = (
+        std::time::Instant::now(),
+        count(sph_steps_ref, &exec),
+        exec.unit_seconds(),
+    );
     let tick_every = (n_steps / 500).max(1);
     let mut interrupted = false;
     for k in start_tick..n_steps {
@@ -653,6 +686,20 @@ pub fn run_with(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    let loop_wall = loop_start.0.elapsed().as_secs_f64();
+    let projectile_steps = count(sph_steps_ref, &exec);
+    let particle_steps_per_s_per_core = match (particles, projectile_steps, loop_start.1) {
+        (Some(n), Some(s1), Some(s0)) if s1 > s0 && loop_wall > 0.0 => {
+            let threads = count(sph_threads_ref, &exec).unwrap_or(1).max(1);
+            Some((n * (s1 - s0)) as f64 / loop_wall / threads as f64)
+        }
+        _ => None,
+    };
+    let neighbours_mean = sph_nbr_ref
+        .map(|r| exec.value(r).scalar())
+        .filter(|x| x.is_finite() && *x > 0.0);
+    let master_overhead_fraction = (loop_wall > 0.0)
+        .then(|| (1.0 - (exec.unit_seconds() - loop_start.2) / loop_wall).clamp(0.0, 1.0));
     let term = exec.terminate();
     if failure.is_none() {
         if let Err(e) = term {
@@ -781,6 +828,11 @@ pub fn run_with(
         surface_nodes,
         steps: stats.steps,
         wall_time_s: wall.elapsed().as_secs_f64(),
+        projectile_steps,
+        particle_steps_per_s_per_core,
+        neighbours_mean,
+        master_overhead_fraction,
+        peak_memory_bytes: crate::memory::peak_resident_bytes(),
         peak_contact_force_50us_N: band_contact.map(|p| p.0),
         time_of_peak_50us_s: band_contact.map(|p| p.1),
         peak_gauge_force_50us_N: band_gauge.map(|p| p.0),

@@ -1,6 +1,7 @@
 //! Checkpoint, interrupt (Ctrl-C) and resume against the real unit
 //! libraries: a resumed run's forces.csv, energy.csv, pressure_map.csv and
-//! summary.json (but wall_time_s) are byte for byte those of an
+//! summary.json (but the timings wall_time_s and
+//! particle_steps_per_s_per_core) are byte for byte those of an
 //! uninterrupted run.
 //!
 //! Needs libsensor_fmu.so and libprojectile_fmu.so (HAIL_FMU_LIB_DIR, or
@@ -84,12 +85,23 @@ fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-/// summary.json without its wall_time_s line.
+/// summary.json without its timing and memory lines (wall_time_s, the
+/// throughput, the master's overhead, the peak memory).
 fn summary_text(dir: &Path) -> String {
     String::from_utf8(read(&dir.join("summary.json")))
         .unwrap()
         .lines()
-        .filter(|l| !l.trim_start().starts_with("\"wall_time_s\""))
+        .filter(|l| {
+            let l = l.trim_start();
+            ![
+                "\"wall_time_s\"",
+                "\"particle_steps_per_s_per_core\"",
+                "\"master_overhead_fraction\"",
+                "\"peak_memory_bytes\"",
+            ]
+            .iter()
+            .any(|k| l.starts_with(k))
+        })
         .collect::<Vec<_>>()
         .join("\n")
 }

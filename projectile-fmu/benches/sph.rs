@@ -1,42 +1,64 @@
-//! SPH throughput at three resolutions (50 mm hailstone at 70 m/s on the
-//! rigid wall, from first contact): particle-steps and neighbour visits per
-//! second per core, with the neighbour count and the time per phase.
+//! SPH throughput over a whole impact (50 mm hailstone at 70 m/s on the
+//! rigid wall, 0 to 0.8 ms: approach, crushing, spreading spray), at three
+//! resolutions: particle-steps and neighbour visits per second per core,
+//! the neighbour count and the time per phase.
 //!
-//! `cargo bench -p projectile-fmu --bench sph` (std::time, no criterion).
-//! A "neighbour visit" is one (i, j) pair within the kernel support in one
-//! pass; a step has two passes (continuity + velocity gradient, momentum).
+//! `cargo bench -p projectile-fmu --bench sph` (std::time, no criterion);
+//! `HAIL_BENCH_SPACINGS=2.78e-3,1.85e-3` picks the spacings (m) and
+//! `HAIL_BENCH_END=4e-4` the end time (s). This is the same loop a
+//! `hail run` of `models/scenarios/rigid-wall.toml` drives through the FMU
+//! (one window per 0.2 us communication step), so the two measure the same
+//! cost. A "neighbour visit" is one (i, j) pair within the kernel support
+//! in one pass; a step has two passes (continuity + velocity gradient,
+//! momentum).
 
 use projectile_fmu::{SimConfig, Simulation};
 use std::time::Instant;
 
 fn main() {
     let threads = rayon::current_num_threads();
-    println!("rayon threads: {threads}");
+    let spacings: Vec<f64> = std::env::var("HAIL_BENCH_SPACINGS")
+        .ok()
+        .map(|s| {
+            s.split(',')
+                .map(|v| v.trim().parse().expect("HAIL_BENCH_SPACINGS: numbers (m)"))
+                .collect()
+        })
+        .unwrap_or_else(|| vec![2.78e-3, 1.85e-3, 1.39e-3]);
+    let t_end: f64 = std::env::var("HAIL_BENCH_END")
+        .ok()
+        .map(|s| s.parse().expect("HAIL_BENCH_END: seconds"))
+        .unwrap_or(8e-4);
+    println!("rayon threads: {threads}, whole impact 0 .. {t_end:e} s");
     println!(
-        "{:>10} {:>10} {:>7} {:>8} {:>12} {:>14} {:>14}   phases % (nbr/rates/material/forces/diag)",
+        "{:>8} {:>10} {:>7} {:>8} {:>10} {:>14} {:>14}   phases % (nbr/rates/material/forces/diag)",
         "dx (mm)", "particles", "steps", "nbrs", "wall (s)", "p-steps/s/core", "visits/s/core"
     );
-    for (n, steps) in [(12.0, 300), (18.0, 200), (27.0, 100)] {
+    for dx in spacings {
         let cfg = SimConfig {
-            spacing: 0.05 / n,
-            gap: 0.0,
+            spacing: dx,
+            gap: 2e-4,
             ..SimConfig::default()
         };
         let mut sim = Simulation::new(cfg).unwrap();
-        let dt = sim.stable_dt();
-        for _ in 0..10 {
-            sim.step(dt).unwrap();
-        }
-        sim.phase_seconds = [0.0; 5];
-        let mut visits = 0usize;
+        let window = 2e-7;
+        let n_win = (t_end / window).round() as usize;
+        let mut visits = 0u64;
+        let mut nbr_sum = 0.0;
         let t0 = Instant::now();
-        for _ in 0..steps {
-            sim.step(dt).unwrap();
-            visits += 2 * sim.pairs.total();
+        for k in 1..=n_win {
+            sim.begin_window(None);
+            let before = sim.steps;
+            sim.advance_to(k as f64 * window).unwrap();
+            let taken = sim.steps - before;
+            let pairs = sim.pairs.total() as u64;
+            visits += 2 * pairs * taken;
+            nbr_sum += taken as f64 * sim.neighbours_in_support();
         }
         let wall = t0.elapsed().as_secs_f64();
         let np = sim.particles.len();
-        let ps = (np * steps) as f64 / wall / threads as f64;
+        let steps = sim.steps;
+        let ps = (np as f64 * steps as f64) / wall / threads as f64;
         let vs = visits as f64 / wall / threads as f64;
         let tot: f64 = sim.phase_seconds.iter().sum();
         let ph: Vec<String> = sim
@@ -45,11 +67,11 @@ fn main() {
             .map(|s| format!("{:.0}", 100.0 * s / tot))
             .collect();
         println!(
-            "{:>10.3} {:>10} {:>7} {:>8.1} {:>12.3} {:>14.3e} {:>14.3e}   {}",
-            0.05 / n * 1e3,
+            "{:>8.3} {:>10} {:>7} {:>8.1} {:>10.2} {:>14.3e} {:>14.3e}   {}",
+            dx * 1e3,
             np,
             steps,
-            sim.neighbours_in_support(),
+            nbr_sum / steps as f64,
             wall,
             ps,
             vs,

@@ -93,6 +93,9 @@ struct Ids {
     failed: VarId,
     mom_z: VarId,
     dt: VarId,
+    steps: VarId,
+    threads: VarId,
+    neighbours: VarId,
 }
 
 fn table(cfg: &ProjectileConfig) -> (VariableTable, Ids) {
@@ -334,6 +337,22 @@ fn table(cfg: &ProjectileConfig) -> (VariableTable, Ids) {
         failed: t.integer("particles.failed").output().describe("particles failed in tension").id(),
         mom_z: t.real("momentum.z_Ns").output().unit("N.s").describe("z momentum of the particles").id(),
         dt: t.real("sph.dt_s").output().unit("s").describe("last SPH sub-step").id(),
+        steps: t
+            .integer("sph.steps")
+            .output()
+            .describe("SPH steps taken since the start (sub-steps of all communication steps)")
+            .id(),
+        threads: t
+            .integer("sph.threads")
+            .output()
+            .describe("worker threads of the SPH step (rayon; RAYON_NUM_THREADS)")
+            .id(),
+        neighbours: t
+            .real("sph.neighbours_mean")
+            .output()
+            .unit("1")
+            .describe("mean neighbours within the kernel support per particle and step, over the steps taken")
+            .id(),
     };
     (t, ids)
 }
@@ -492,6 +511,9 @@ impl ProjectileModel {
         io.set_int(i.failed, d.failed as i32);
         io.set_real(i.mom_z, d.momentum[2]);
         io.set_real(i.dt, sim.dt);
+        io.set_int(i.steps, sim.steps.min(i32::MAX as u64) as i32);
+        io.set_int(i.threads, rayon::current_num_threads() as i32);
+        io.set_real(i.neighbours, sim.neighbours_mean());
     }
 }
 

@@ -42,8 +42,9 @@ pub struct PairParams {
     pub c0: f64,
 }
 
-/// The pairs within the kernel support of the current step, with their
-/// gradient factors `F(r_ij)`: filled by [`rates`], reused by
+/// The pairs within the kernel support of the current step, with
+/// `m_j F(r_ij)` (the neighbour's mass times the gradient factor): filled
+/// by [`rates`], reused by
 /// [`accelerations`] (positions do not change between the two passes).
 /// Same fixed-stride layout as the [`NeighbourList`]; no per-step allocation.
 #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
@@ -51,6 +52,7 @@ pub struct PairCache {
     pub stride: usize,
     pub count: Vec<u32>,
     pub j: Vec<u32>,
+    /// `m_j F(r_ij)` per pair (kg/m^5).
     pub f: Vec<f64>,
 }
 
@@ -117,14 +119,15 @@ pub fn rates<K: Kernel>(
                     continue;
                 }
                 let f = kern.grad_factor(r2.sqrt(), h);
-                cj[k] = j;
-                cf[k] = f;
-                k += 1;
                 let j = ju;
+                let mj = mass[j];
+                cj[k] = j as u32;
+                // pass B needs m_j F(r_ij): store the product, not F
+                cf[k] = f * mj;
+                k += 1;
                 let gw = [f * d[0], f * d[1], f * d[2]];
                 let vj = v[j];
                 let vji = [vj[0] - vi[0], vj[1] - vi[1], vj[2] - vi[2]];
-                let mj = mass[j];
                 acc_rho -= mj * (vji[0] * gw[0] + vji[1] * gw[1] + vji[2] * gw[2]);
                 let w = [mj * vji[0], mj * vji[1], mj * vji[2]];
                 for a in 0..3 {
@@ -205,7 +208,6 @@ pub fn accelerations<K: Kernel>(
     pp: &PairParams,
     x: &[V3],
     v: &[V3],
-    mass: &[f64],
     rho: &[f64],
     sr2: &[Sym],
     r_art: &[Sym],
@@ -227,7 +229,7 @@ pub fn accelerations<K: Kernel>(
             let j = j as usize;
             let xj = x[j];
             let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let f = fk * mass[j];
+            let f = fk;
             let sj = sr2[j];
             let mut t = [
                 si[0] + sj[0],
@@ -288,7 +290,6 @@ pub fn accelerations_corrected<K: Kernel>(
     pp: &PairParams,
     x: &[V3],
     v: &[V3],
-    mass: &[f64],
     rho: &[f64],
     mfull: &[[f64; 9]],
     r_art: &[Sym],
@@ -310,7 +311,7 @@ pub fn accelerations_corrected<K: Kernel>(
             let j = j as usize;
             let xj = x[j];
             let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
-            let f = fk * mass[j];
+            let f = fk;
             let g = [f * d[0], f * d[1], f * d[2]];
             let mj = mfull[j];
             for r in 0..3 {

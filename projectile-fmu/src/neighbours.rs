@@ -33,6 +33,26 @@ pub struct NeighbourList {
     cell_start: Vec<u32>,
     cell_fill: Vec<u32>,
     cell_particles: Vec<u32>,
+    /// Scratch of [`Self::sort_order`] (not part of the state).
+    #[serde(skip)]
+    order_key: Vec<u64>,
+    #[serde(skip)]
+    order: Vec<u32>,
+}
+
+/// Interleave the low 21 bits of `x`, `y`, `z` (Morton / Z-order key).
+#[inline]
+fn morton3(x: u64, y: u64, z: u64) -> u64 {
+    fn spread(mut v: u64) -> u64 {
+        v &= 0x1f_ffff;
+        v = (v | v << 32) & 0x1f_0000_0000_ffff;
+        v = (v | v << 16) & 0x1f_0000_ff00_00ff;
+        v = (v | v << 8) & 0x100f_00f0_0f00_f00f;
+        v = (v | v << 4) & 0x10c3_0c30_c30c_30c3;
+        v = (v | v << 2) & 0x1249_2492_4924_9249;
+        v
+    }
+    spread(x) | spread(y) << 1 | spread(z) << 2
 }
 
 impl NeighbourList {
@@ -51,6 +71,8 @@ impl NeighbourList {
             cell_start: Vec::new(),
             cell_fill: Vec::new(),
             cell_particles: vec![0; n],
+            order_key: Vec::new(),
+            order: Vec::new(),
         }
     }
 
@@ -88,6 +110,43 @@ impl NeighbourList {
         } else {
             false
         }
+    }
+
+    /// A cache-friendly order of the particles: sorted along the Morton
+    /// (Z-order) curve of a grid of cells a quarter of the search radius
+    /// wide (about one spacing), ties by current index, so particles close
+    /// in space are close in memory and a neighbour row touches few cache
+    /// lines. Entry `k` is the index of the particle to put at `k` (for
+    /// [`crate::particles::Particles::permute`]). The keys are unique, so
+    /// the order is deterministic whatever the thread count. Buffers are
+    /// sized on the first call and reused.
+    pub fn sort_order(&mut self, x: &[V3]) -> &[u32] {
+        let n = x.len();
+        let cell = 0.25 * self.radius();
+        let mut lo = [f64::INFINITY; 3];
+        for p in x {
+            for d in 0..3 {
+                lo[d] = lo[d].min(p[d]);
+            }
+        }
+        let inv = 1.0 / cell;
+        let max = ((1u64 << 21) - 1) as f64;
+        self.order_key.resize(n, 0);
+        self.order.resize(n, 0);
+        self.order_key
+            .par_iter_mut()
+            .zip(x.par_iter())
+            .for_each(|(k, p)| {
+                let c = |d: usize| ((p[d] - lo[d]) * inv).clamp(0.0, max) as u64;
+                *k = morton3(c(0), c(1), c(2));
+            });
+        for (k, o) in self.order.iter_mut().enumerate() {
+            *o = k as u32;
+        }
+        let key = &self.order_key;
+        self.order
+            .par_sort_unstable_by_key(|&i| (key[i as usize], i));
+        &self.order
     }
 
     /// Build the cell list and the neighbour rows.

@@ -76,6 +76,60 @@ impl Particles {
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
     }
+
+    /// Reorder every field by the same permutation: afterwards particle `k`
+    /// is the former particle `perm[k]` (`perm` must be a permutation of
+    /// `0..len`). `spare` is the buffer the fields are gathered into (sized
+    /// on first use, then reused: no allocation when called again with the
+    /// same buffer); it is swapped with `self`, so it ends up holding the
+    /// old order. Used by the simulation to keep particles in cell order
+    /// (cache locality of the pair loops); the physics does not depend on
+    /// the order beyond round-off of the pair sums.
+    pub fn permute(&mut self, perm: &[u32], spare: &mut Particles) {
+        assert_eq!(perm.len(), self.len(), "permutation length");
+        fn gather<T: Copy + Send + Sync>(src: &[T], perm: &[u32], dst: &mut Vec<T>) {
+            use rayon::prelude::*;
+            if dst.len() != src.len() {
+                dst.clear();
+                dst.extend_from_slice(src);
+            }
+            dst.par_iter_mut()
+                .zip(perm.par_iter())
+                .for_each(|(d, &k)| *d = src[k as usize]);
+        }
+        // exhaustive destructuring: a field added to `Particles` must be added here
+        let Particles {
+            x,
+            v,
+            a,
+            mass,
+            rho,
+            drho,
+            s,
+            p,
+            eps_pl,
+            rate_pl,
+            failed,
+            l,
+            fc,
+            r_art,
+        } = self;
+        gather(x, perm, &mut spare.x);
+        gather(v, perm, &mut spare.v);
+        gather(a, perm, &mut spare.a);
+        gather(mass, perm, &mut spare.mass);
+        gather(rho, perm, &mut spare.rho);
+        gather(drho, perm, &mut spare.drho);
+        gather(s, perm, &mut spare.s);
+        gather(p, perm, &mut spare.p);
+        gather(eps_pl, perm, &mut spare.eps_pl);
+        gather(rate_pl, perm, &mut spare.rate_pl);
+        gather(failed, perm, &mut spare.failed);
+        gather(l, perm, &mut spare.l);
+        gather(fc, perm, &mut spare.fc);
+        gather(r_art, perm, &mut spare.r_art);
+        std::mem::swap(self, spare);
+    }
 }
 
 /// Lattice points of a sphere of diameter `d` on a simple cubic lattice of

@@ -98,6 +98,11 @@ pub struct SimConfig {
     pub skin_factor: f64,
     /// Energy growth that counts as instability, relative to the input energy.
     pub energy_growth_limit: f64,
+    /// Keep the particles in Morton (cell) order, re-sorted at every
+    /// neighbour-list build (see [`NeighbourList::sort_order`]): a pure
+    /// memory-layout optimisation (results change only by the round-off of
+    /// the pair-sum order, and stay bit-identical for any thread count).
+    pub reorder: bool,
 }
 
 impl Default for SimConfig {
@@ -122,6 +127,7 @@ impl Default for SimConfig {
             contact_distance_factor: 0.5,
             skin_factor: 0.1,
             energy_growth_limit: 0.05,
+            reorder: true,
         }
     }
 }
@@ -223,6 +229,10 @@ pub struct Simulation {
     pub time: f64,
     /// Steps taken.
     pub steps: u64,
+    /// Pairs within the kernel support summed over the steps taken (each
+    /// pair counted from both sides, once per step): the step's pair loops
+    /// visit each of them twice (rates, momentum).
+    pub pair_visits: u64,
     /// Last time step (s).
     pub dt: f64,
     initial_kinetic: f64,
@@ -251,6 +261,9 @@ pub struct Simulation {
     diss: Vec<f64>,
     e_contact: Vec<f64>,
     f_nodes_prev: Vec<V3>,
+    /// Buffer of [`Particles::permute`] (not part of the state).
+    #[serde(skip)]
+    spare: Particles,
 }
 
 impl Simulation {
@@ -330,6 +343,7 @@ impl Simulation {
             contact_params,
             time: 0.0,
             steps: 0,
+            pair_visits: 0,
             dt: 0.0,
             initial_kinetic: 0.0,
             plastic: 0.0,
@@ -353,9 +367,10 @@ impl Simulation {
             diss: vec![0.0; n],
             e_contact: vec![0.0; n],
             f_nodes_prev: Vec::new(),
+            spare: Particles::default(),
         };
         sim.initialise_stress();
-        sim.nl.build(&sim.particles.x);
+        sim.rebuild_neighbours();
         sim.update_rates();
         sim.compute_accelerations();
         sim.initial_kinetic = sim.kinetic_energy();
@@ -492,9 +507,12 @@ impl Simulation {
             s.move_to(self.time);
         }
         let t0 = std::time::Instant::now();
-        self.nl.update(&self.particles.x);
+        if self.nl.needs_rebuild(&self.particles.x) {
+            self.rebuild_neighbours();
+        }
         let t1 = std::time::Instant::now();
         self.update_rates();
+        self.pair_visits += self.pairs.total() as u64;
         let t2 = std::time::Instant::now();
         self.update_material(dt);
         let t3 = std::time::Instant::now();
@@ -532,6 +550,22 @@ impl Simulation {
         let r = self.check(true);
         self.phase_seconds[4] += t5.elapsed().as_secs_f64();
         r
+    }
+
+    /// Re-sort the particles into Morton order (when `cfg.reorder`) and
+    /// build the neighbour list. The scratch arrays need no reordering: each
+    /// is recomputed from the particle fields before it is read.
+    fn rebuild_neighbours(&mut self) {
+        if self.cfg.reorder {
+            let perm = self.nl.sort_order(&self.particles.x);
+            self.particles.permute(perm, &mut self.spare);
+            // sr2 is read by the first force evaluation of a new simulation
+            // before any material update: keep it in step with the particles
+            if self.steps == 0 {
+                self.initialise_stress();
+            }
+        }
+        self.nl.build(&self.particles.x);
     }
 
     fn update_rates(&mut self) {
@@ -634,7 +668,6 @@ impl Simulation {
                 pp,
                 &p.x,
                 &p.v,
-                &p.mass,
                 &p.rho,
                 &self.mfull,
                 &p.r_art,
@@ -647,7 +680,6 @@ impl Simulation {
                 pp,
                 &p.x,
                 &p.v,
-                &p.mass,
                 &p.rho,
                 &self.sr2,
                 &p.r_art,
@@ -849,6 +881,15 @@ impl Simulation {
     /// Mean number of neighbours within the kernel support (not the skin).
     pub fn neighbours_in_support(&self) -> f64 {
         self.pairs.total() as f64 / self.particles.len() as f64
+    }
+
+    /// Mean number of neighbours within the support over the steps taken
+    /// (0 before the first step).
+    pub fn neighbours_mean(&self) -> f64 {
+        if self.steps == 0 {
+            return 0.0;
+        }
+        self.pair_visits as f64 / (self.steps as f64 * self.particles.len() as f64)
     }
 
     /// Total mass (kg).

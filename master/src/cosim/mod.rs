@@ -246,6 +246,9 @@ pub struct Execution {
     ticks: u64,
     algorithm: Box<dyn Algorithm>,
     initialised: bool,
+    /// Wall seconds spent inside the units' doStep calls (the rest of a
+    /// run's stepping loop is the master: exchange, observers, outputs).
+    unit_seconds: f64,
 }
 
 impl std::fmt::Debug for Execution {
@@ -265,6 +268,7 @@ impl Execution {
             links: Vec::new(),
             clock,
             ticks: 0,
+            unit_seconds: 0.0,
             algorithm,
             initialised: false,
         }
@@ -393,6 +397,11 @@ impl Execution {
     /// slave's last step; inputs: as last set).
     pub fn value(&self, r: VarRef) -> &Values {
         &self.slaves[r.slave].values[r.var]
+    }
+
+    /// Wall seconds spent inside the units' doStep calls so far.
+    pub fn unit_seconds(&self) -> f64 {
+        self.unit_seconds
     }
 
     /// Current base tick.
@@ -553,7 +562,10 @@ impl Execution {
         let m = self.slaves[s].multiple;
         let t = self.clock.time(n);
         let h = self.clock.duration(m);
-        self.slaves[s].slave.do_step(t, h)?;
+        let t0 = std::time::Instant::now();
+        let stepped = self.slaves[s].slave.do_step(t, h);
+        self.unit_seconds += t0.elapsed().as_secs_f64();
+        stepped?;
         self.read_outputs(s)?;
         for l in &mut self.links {
             if let (true, Some(acc)) = (l.from.slave == s, &mut l.avg) {

@@ -32,7 +32,9 @@ impl Kernel for QuinticSpline {
         // dW/dr = sigma/h^4 * (-5)[(3-q)^4 - 6(2-q)^4 + 15(1-q)^4]; divided by r = q h.
         // Near r = 0 the bracket vanishes like q, so the ratio stays finite;
         // we evaluate it as is for q > 1e-9 and use the limit otherwise.
-        let q = r / h;
+        // One division per pair: `q = r (1/h)` (1/h is loop-invariant in the
+        // pair loops and hoisted) and `d / q = (d h) / r`.
+        let q = r * (1.0 / h);
         let a = (3.0 - q).max(0.0);
         let b = (2.0 - q).max(0.0);
         let c = (1.0 - q).max(0.0);
@@ -42,7 +44,7 @@ impl Kernel for QuinticSpline {
         let d = -5.0 * (a2 * a2 - 6.0 * b2 * b2 + 15.0 * c2 * c2);
         let h2 = h * h;
         if q > 1e-9 {
-            SIGMA3 / (h2 * h2 * h) * d / q
+            (SIGMA3 / (h2 * h2)) * d / r
         } else {
             // d(0) = 0 and d'(0) = -5 [-4*27 + 24*8 - 60] = -120.
             SIGMA3 / (h2 * h2 * h) * -120.0
