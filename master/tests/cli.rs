@@ -129,3 +129,62 @@ fn scenario_doc_lists_every_field() {
         "models/scenarios/README.md is out of date: regenerate with `hail scenario-doc`"
     );
 }
+
+#[test]
+fn bench_quick_writes_entries_with_every_key() {
+    let d = tmp("bench");
+    let out = d.join("bench.json");
+    let (code, err) = run(&["bench", "--quick", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let entries = v.as_array().expect("a JSON list");
+    // one resolution, 1 and 2 threads
+    assert_eq!(entries.len(), 2, "{text}");
+    let mut threads = Vec::new();
+    for e in entries {
+        let num = |k: &str| {
+            e.get(k)
+                .unwrap_or_else(|| panic!("missing key {k}: {e}"))
+                .as_f64()
+        };
+        for k in [
+            "spacing_m",
+            "particles",
+            "threads",
+            "particle_steps_per_s_per_core",
+            "neighbour_visits_per_s_per_core",
+            "neighbours_mean",
+            "master_overhead_fraction",
+            "peak_memory_bytes",
+        ] {
+            assert!(num(k).is_some_and(|x| x.is_finite() && x > 0.0), "{k}: {e}");
+        }
+        // the rigid wall has no elements
+        assert!(e.get("element_updates_per_s").is_some_and(|x| x.is_null()));
+        assert!(num("master_overhead_fraction").unwrap() < 1.0);
+        // a whole impact (0.8 ms) at one SPH step per 0.2 us window at least
+        assert!(e["projectile_steps"].as_u64().unwrap() >= 4000, "{e}");
+        // quintic, support 3 dx: fewer than the 113 of the bulk lattice
+        let n = num("neighbours_mean").unwrap();
+        assert!(n > 20.0 && n < 113.1, "{n}");
+        let ps = num("particle_steps_per_s_per_core").unwrap();
+        let vs = num("neighbour_visits_per_s_per_core").unwrap();
+        assert!(
+            (vs - 2.0 * n * ps).abs() <= 1e-9 * vs,
+            "{vs} vs 2 x {n} x {ps}"
+        );
+        threads.push(e["threads"].as_u64().unwrap());
+    }
+    assert_eq!(threads, [1, 2]);
+}
+
+#[test]
+fn bench_rejects_zero_threads() {
+    let (code, err) = run(&["bench", "--quick", "--threads", "0"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("run.threads") && err.contains("1..=1024"),
+        "{err}"
+    );
+}

@@ -15,6 +15,20 @@
 use projectile_fmu::{SimConfig, Simulation};
 use std::time::Instant;
 
+/// CPU seconds (user + system) of this process so far, from
+/// `/proc/self/stat` (0 where it does not exist): on a machine shared with
+/// other jobs the throughput per CPU-second is the steadier measure.
+fn cpu_seconds() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // fields after the parenthesised command name; utime, stime are 14, 15
+    let rest = s.rsplit_once(')').map(|r| r.1).unwrap_or("");
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(11) + tick(12)) / 100.0
+}
+
 fn main() {
     let threads = rayon::current_num_threads();
     let spacings: Vec<f64> = std::env::var("HAIL_BENCH_SPACINGS")
@@ -31,8 +45,8 @@ fn main() {
         .unwrap_or(8e-4);
     println!("rayon threads: {threads}, whole impact 0 .. {t_end:e} s");
     println!(
-        "{:>8} {:>10} {:>7} {:>8} {:>10} {:>14} {:>14}   phases % (nbr/rates/material/forces/diag)",
-        "dx (mm)", "particles", "steps", "nbrs", "wall (s)", "p-steps/s/core", "visits/s/core"
+        "{:>8} {:>10} {:>7} {:>8} {:>10} {:>14} {:>14} {:>14}   phases % (nbr/rates/material/forces/diag)",
+        "dx (mm)", "particles", "steps", "nbrs", "wall (s)", "p-steps/s/core", "visits/s/core", "p-steps/cpu-s"
     );
     for dx in spacings {
         let cfg = SimConfig {
@@ -46,6 +60,7 @@ fn main() {
         let mut visits = 0u64;
         let mut nbr_sum = 0.0;
         let t0 = Instant::now();
+        let c0 = cpu_seconds();
         for k in 1..=n_win {
             sim.begin_window(None);
             let before = sim.steps;
@@ -56,6 +71,7 @@ fn main() {
             nbr_sum += taken as f64 * sim.neighbours_in_support();
         }
         let wall = t0.elapsed().as_secs_f64();
+        let cpu = cpu_seconds() - c0;
         let np = sim.particles.len();
         let steps = sim.steps;
         let ps = (np as f64 * steps as f64) / wall / threads as f64;
@@ -67,7 +83,7 @@ fn main() {
             .map(|s| format!("{:.0}", 100.0 * s / tot))
             .collect();
         println!(
-            "{:>8.3} {:>10} {:>7} {:>8.1} {:>10.2} {:>14.3e} {:>14.3e}   {}",
+            "{:>8.3} {:>10} {:>7} {:>8.1} {:>10.2} {:>14.3e} {:>14.3e} {:>14.3e}   {}",
             dx * 1e3,
             np,
             steps,
@@ -75,6 +91,7 @@ fn main() {
             wall,
             ps,
             vs,
+            np as f64 * steps as f64 / cpu,
             ph.join("/")
         );
     }
