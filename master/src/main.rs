@@ -318,6 +318,16 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                     message: format!("{bad}: must be finite and > 0 (m)"),
                 });
             }
+            if !opt.scenario.is_file() {
+                anyhow::bail!(hail::Error::Scenario {
+                    origin: "--scenario".into(),
+                    field: "scenario".into(),
+                    message: format!(
+                        "{}: no such file (run from the repository root, or pass --scenario)",
+                        opt.scenario.display()
+                    ),
+                });
+            }
             if let Some(bad) = opt.threads.iter().find(|t| **t == 0 || **t > 1024) {
                 anyhow::bail!(hail::Error::Scenario {
                     origin: "--threads".into(),
