@@ -102,6 +102,8 @@ pub struct SimConfig {
     /// neighbour-list build (see [`NeighbourList::sort_order`]): a pure
     /// memory-layout optimisation (results change only by the round-off of
     /// the pair-sum order, and stay bit-identical for any thread count).
+    /// Off by default: up to 82k particles it measured no faster than the
+    /// lattice order (docs/performance.md).
     pub reorder: bool,
 }
 
@@ -127,7 +129,7 @@ impl Default for SimConfig {
             contact_distance_factor: 0.5,
             skin_factor: 0.1,
             energy_growth_limit: 0.05,
-            reorder: true,
+            reorder: false,
         }
     }
 }

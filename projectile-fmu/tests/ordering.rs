@@ -104,3 +104,37 @@ fn reordering_does_not_change_the_physics() {
     let mb = b.diagnostics().momentum[2];
     assert!((ma - mb).abs() <= 1e-9 * ma.abs(), "momentum {ma} vs {mb}");
 }
+
+#[test]
+fn reordered_runs_are_bit_identical_with_1_and_2_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut s = Simulation::new(SimConfig {
+                spacing: 5e-3,
+                gap: 0.0,
+                reorder: true,
+                ..SimConfig::default()
+            })
+            .unwrap();
+            s.advance_to(3e-5).unwrap();
+            s
+        })
+    };
+    let (a, b) = (run(1), run(2));
+    assert!(a.nl.builds > 1);
+    for (pa, pb) in a.particles.x.iter().zip(&b.particles.x) {
+        for d in 0..3 {
+            assert_eq!(pa[d].to_bits(), pb[d].to_bits());
+        }
+    }
+    for (va, vb) in a.particles.v.iter().zip(&b.particles.v) {
+        for d in 0..3 {
+            assert_eq!(va[d].to_bits(), vb[d].to_bits());
+        }
+    }
+    assert_eq!(a.impulse_total[2].to_bits(), b.impulse_total[2].to_bits());
+}
