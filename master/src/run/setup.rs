@@ -35,9 +35,27 @@ pub(super) struct Units {
     energy_balance: Vec<(String, String, f64)>,
     particles_var: Option<(String, String)>,
     elements_var: Option<(String, String)>,
+    /// The projectile's `sph.steps`, `sph.threads`, `sph.neighbours_mean`.
+    sph_vars: [Option<(String, String)>; 3],
     /// The target's scalar Real outputs (energies aside: energy.csv has
     /// them), recorded at the end in summary.json `target_outputs`.
     target_scalars: Vec<String>,
+}
+
+/// The projectile's throughput outputs (`sph.steps`, `sph.threads`,
+/// `sph.neighbours_mean`), for the run's own throughput in summary.json.
+#[derive(Debug, Default, Clone, Copy)]
+pub(super) struct SphRefs {
+    pub steps: Option<VarRef>,
+    pub threads: Option<VarRef>,
+    pub neighbours: Option<VarRef>,
+}
+
+/// `x` of a watched count-like output, when finite and >= 0.
+pub(super) fn count(r: Option<VarRef>, exec: &Execution) -> Option<u64> {
+    r.map(|r| exec.value(r).scalar())
+        .filter(|x| x.is_finite() && *x >= 0.0)
+        .map(|x| x as u64)
 }
 
 /// What is read from the target at the end of a run: its scalar outputs,
@@ -92,6 +110,7 @@ pub(super) struct Running {
     pub observers: Observers,
     pub counts: Counts,
     pub target_refs: TargetRefs,
+    pub sph: SphRefs,
 }
 
 /// Check the system against the model descriptions, instantiate every
@@ -118,6 +137,7 @@ pub(super) fn instantiate(case: &Case, scenario: &Scenario, fmus: Fmus) -> Resul
         energy_balance: Vec::new(),
         particles_var: None,
         elements_var: None,
+        sph_vars: [None, None, None],
         target_scalars: Vec::new(),
     };
     for (n, fmu) in &opened {
@@ -131,6 +151,8 @@ pub(super) fn instantiate(case: &Case, scenario: &Scenario, fmus: Fmus) -> Resul
         if n == "projectile" {
             units.particles_var =
                 first_var(md, vars::PARTICLES).map(|v| (n.clone(), v.to_string()));
+            units.sph_vars = [vars::SPH_STEPS, vars::SPH_THREADS, vars::SPH_NEIGHBOURS]
+                .map(|names| first_var(md, names).map(|v| (n.clone(), v.to_string())));
         } else {
             units.elements_var = first_var(md, vars::ELEMENTS).map(|v| (n.clone(), v.to_string()));
         }
@@ -247,7 +269,18 @@ pub(super) fn initialise(
     let elements_ref = units
         .elements_var
         .and_then(|(s, v)| exec.var_ref(&s, &v).ok());
-    for r in [particles_ref, elements_ref].into_iter().flatten() {
+    let [steps, threads, neighbours] = units
+        .sph_vars
+        .map(|v| v.and_then(|(s, v)| exec.var_ref(&s, &v).ok()));
+    let sph = SphRefs {
+        steps,
+        threads,
+        neighbours,
+    };
+    for r in [particles_ref, elements_ref, steps, threads, neighbours]
+        .into_iter()
+        .flatten()
+    {
         exec.watch(r);
     }
     let mut target_refs = TargetRefs::default();
@@ -273,11 +306,6 @@ pub(super) fn initialise(
     }
 
     exec.initialize(0, Some(f.run.end_time_s)).map_err(input)?;
-    let count = |r: Option<VarRef>, exec: &Execution| {
-        r.map(|r| exec.value(r).scalar())
-            .filter(|x| x.is_finite() && *x >= 0.0)
-            .map(|x| x as u64)
-    };
     let counts = Counts {
         particles: count(particles_ref, &exec),
         elements: count(elements_ref, &exec).or_else(|| {
@@ -300,6 +328,7 @@ pub(super) fn initialise(
         observers,
         counts,
         target_refs,
+        sph,
     })
 }
 

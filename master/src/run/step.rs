@@ -7,7 +7,7 @@ use std::io::IsTerminal;
 
 use super::before_stepping;
 use super::plan::Case;
-use super::setup::Running;
+use super::setup::{count, Running};
 use crate::checkpoint::Reason;
 use crate::cosim::Execution;
 use crate::error::{Error, Result};
@@ -26,6 +26,23 @@ pub(super) struct Stepped {
     pub target_outputs: BTreeMap<String, f64>,
     /// A plate's damage map and size `[lx, ly]` at the end.
     pub damage_map: Option<(Vec<f64>, Vec<f64>)>,
+    /// The run's own throughput.
+    pub throughput: Throughput,
+}
+
+/// The throughput of the stepping loop of this process (summary.json).
+#[derive(Debug, Default, Clone, Copy)]
+pub(super) struct Throughput {
+    /// SPH steps the projectile took since t = 0 (its `sph.steps` output).
+    pub projectile_steps: Option<u64>,
+    /// particles x SPH steps of this process / wall time of the stepping
+    /// loop / the projectile's threads.
+    pub particle_steps_per_s_per_core: Option<f64>,
+    /// Mean neighbours within the kernel support per particle and SPH step.
+    pub neighbours_mean: Option<f64>,
+    /// Fraction of the stepping loop's wall time spent outside the units'
+    /// doStep calls (exchange, observers, CSV): the master's overhead.
+    pub master_overhead_fraction: Option<f64>,
 }
 
 /// Step from where the execution stands (0, or a checkpoint's tick) to
@@ -35,7 +52,8 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
         exec,
         observers,
         target_refs,
-        ..
+        sph,
+        counts,
     } = run;
     let n_steps = case.n_steps;
     let start_tick = exec.ticks();
@@ -61,6 +79,11 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
     }
     let bar = progress_bar(progress, n_steps);
     let mut failure: Option<Error> = None;
+    let loop_start = (
+        std::time::Instant::now(),
+        count(sph.steps, exec),
+        exec.unit_seconds(),
+    );
     let tick_every = (n_steps / 500).max(1);
     let mut interrupted = false;
     for k in start_tick..n_steps {
@@ -89,6 +112,24 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    let loop_wall = loop_start.0.elapsed().as_secs_f64();
+    let projectile_steps = count(sph.steps, exec);
+    let throughput = Throughput {
+        projectile_steps,
+        particle_steps_per_s_per_core: match (counts.particles, projectile_steps, loop_start.1) {
+            (Some(n), Some(s1), Some(s0)) if s1 > s0 && loop_wall > 0.0 => {
+                let threads = count(sph.threads, exec).unwrap_or(1).max(1);
+                Some((n * (s1 - s0)) as f64 / loop_wall / threads as f64)
+            }
+            _ => None,
+        },
+        neighbours_mean: sph
+            .neighbours
+            .map(|r| exec.value(r).scalar())
+            .filter(|x| x.is_finite() && *x > 0.0),
+        master_overhead_fraction: (loop_wall > 0.0)
+            .then(|| (1.0 - (exec.unit_seconds() - loop_start.2) / loop_wall).clamp(0.0, 1.0)),
+    };
     let target_outputs = target_refs
         .scalars
         .iter()
@@ -129,6 +170,7 @@ pub(super) fn step_to_end(case: &Case, run: &mut Running, progress: bool) -> Res
         output_errors,
         target_outputs,
         damage_map,
+        throughput,
     })
 }
 

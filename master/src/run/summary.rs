@@ -99,6 +99,18 @@ pub struct Summary {
     /// `vtk/particles.pvd` and the number of snapshots, when written.
     pub vtk_series: Option<String>,
     pub vtk_snapshots: u64,
+    /// SPH steps the projectile took since t = 0 (its `sph.steps` output).
+    pub projectile_steps: Option<u64>,
+    /// particles x SPH steps of this process / wall time of the stepping
+    /// loop / the projectile's threads: the run's own SPH throughput.
+    pub particle_steps_per_s_per_core: Option<f64>,
+    /// Mean neighbours within the kernel support per particle and SPH step.
+    pub neighbours_mean: Option<f64>,
+    /// Fraction of the stepping loop's wall time spent outside the units'
+    /// doStep calls (exchange, observers, CSV): the master's overhead.
+    pub master_overhead_fraction: Option<f64>,
+    /// Peak resident memory of the run's process (VmHWM, Linux), bytes.
+    pub peak_memory_bytes: Option<u64>,
     /// What the scenario adjusted, for the record (e.g. the end time
     /// rounded up to a whole base step).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -134,6 +146,7 @@ pub(super) fn summarise(
         output_errors,
         target_outputs,
         damage_map,
+        throughput,
     } = stepped;
     let stats = observers.summary.stats.clone();
     let failure_info = failure.as_ref().map(|e| match e {
@@ -259,6 +272,11 @@ pub(super) fn summarise(
         vtk_snapshots: vtk_snapshots(&out.join("vtk")),
         notes: scenario.notes.clone(),
         target_outputs,
+        projectile_steps: throughput.projectile_steps,
+        particle_steps_per_s_per_core: throughput.particle_steps_per_s_per_core,
+        neighbours_mean: throughput.neighbours_mean,
+        master_overhead_fraction: throughput.master_overhead_fraction,
+        peak_memory_bytes: crate::memory::peak_resident_bytes(),
     };
     if summary.incomplete {
         let marker = out.join("INCOMPLETE");
