@@ -27,7 +27,12 @@ pub enum Conv {
 /// SPH kernel codes of the projectile FMU (`sph.kernel`).
 pub const KERNEL_CODES: &[(&str, i64)] = &[("quintic", 0), ("cubic", 1), ("wendland", 2)];
 /// Lattice orientation codes of the projectile FMU (`sph.lattice`).
-pub const LATTICE_CODES: &[(&str, i64)] = &[("oblique", 0), ("diagonal", 1), ("axes", 2)];
+pub const LATTICE_CODES: &[(&str, i64)] = &[
+    ("oblique", 0),
+    ("diagonal", 1),
+    ("axes", 2),
+    ("relaxed", 3),
+];
 /// Far-end codes of the sensor FMU (`bar.far_end`).
 pub const FAR_END_CODES: &[(&str, i64)] = &[("free", 0), ("fixed", 1), ("non-reflecting", 2)];
 
@@ -64,6 +69,11 @@ pub const PROJECTILE_PARAMS: &[(&str, Source, Conv)] = &[
         "sph.lattice",
         Source::Scenario("projectile.lattice"),
         Conv::Code(LATTICE_CODES),
+    ),
+    (
+        "sph.packing_seed",
+        Source::Scenario("projectile.packing_seed"),
+        Conv::Int,
     ),
     ("ice.E_Pa", Source::IceFile("E"), Conv::Real),
     ("ice.nu", Source::IceFile("nu"), Conv::Real),

@@ -150,7 +150,8 @@ pub const SCHEMA: &[Field] = &[
     real("projectile.spacing_m", "m", 0.0, 0.05, "0.00278", "SPH particle spacing (resolution); at most diameter/4. 2.78 mm = D/18 (3,112 particles) is the default resolution; 0.496 mm gives the reference 536,000 particles."),
     real0("projectile.gap_m", "m", 0.0, 0.1, "0.0002", "Initial gap between the hailstone and the target surface."),
     choice("projectile.kernel", &["quintic", "cubic", "wendland"], "quintic", "SPH kernel."),
-    choice("projectile.lattice", &["oblique", "diagonal", "axes"], "oblique", "Particle lattice relative to the impact axis: oblique (no lattice plane of Miller index <= 2 within 17.6 degrees of the target surface, so a plane's particles do not arrive together), diagonal ([111] along the axis) or axes. Varying it estimates the discretisation's share of a result."),
+    choice("projectile.lattice", &["oblique", "diagonal", "axes", "relaxed"], "oblique", "Particle lattice relative to the impact axis: oblique (no lattice plane of Miller index <= 2 within 17.6 degrees of the target surface, so a plane's particles do not arrive together), diagonal ([111] along the axis), axes, or relaxed (no lattice: a body-fitted packing relaxed from a random fill seeded by projectile.packing_seed; docs/solid-phase.md). Varying it estimates the discretisation's share of a result."),
+    int("projectile.packing_seed", 0, 2147483647, "0", "Seed of the relaxed packing (projectile.lattice = \"relaxed\"): the same seed gives the same particles; varying it estimates the packing's share of a result."),
     table("ice", "The ice model: a model file plus overrides of its scalar values."),
     Field { path: "ice.model", kind: Kind::Path, default: "models/ice/tippmann.toml", doc: "Ice model file (values and hardening/rate tables)." },
     real("ice.E_Pa", "Pa", 0.0, 1e12, "from the model file", "Young's modulus."),
@@ -204,6 +205,7 @@ pub struct Projectile {
     pub gap_m: f64,
     pub kernel: String,
     pub lattice: String,
+    pub packing_seed: i64,
 }
 
 impl Default for Projectile {
@@ -215,6 +217,7 @@ impl Default for Projectile {
             gap_m: 0.0002,
             kernel: "quintic".into(),
             lattice: "oblique".into(),
+            packing_seed: 0,
         }
     }
 }

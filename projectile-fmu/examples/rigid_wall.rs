@@ -36,7 +36,10 @@ fn main() {
     }
     if let Some(v) = env("ROT") {
         cfg.lattice = LatticeOrientation::from_code(v as i32)
-            .expect("ROT: 0 oblique, 1 diagonal, 2 axes (the codes of sph.lattice)");
+            .expect("ROT: 0 oblique, 1 diagonal, 2 axes, 3 relaxed (the codes of sph.lattice)");
+    }
+    if let Some(v) = env("SEED") {
+        cfg.packing_seed = v as u64;
     }
     if let Some(v) = env("RS") {
         cfg.ice.rate_factor_scale = v;

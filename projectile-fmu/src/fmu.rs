@@ -61,6 +61,7 @@ struct Ids {
     gap: VarId,
     kernel: VarId,
     lattice: VarId,
+    packing_seed: VarId,
     h_factor: VarId,
     cfl: VarId,
     av_alpha: VarId,
@@ -144,11 +145,19 @@ fn table(cfg: &ProjectileConfig) -> (VariableTable, Ids) {
             .integer("sph.lattice")
             .parameter()
             .start_int(0)
-            .range(0.0, 2.0)
+            .range(0.0, 3.0)
             .describe(
                 "particle lattice relative to the impact axis: 0 oblique (default; no low-index \
-                 plane parallel to the surface), 1 body diagonal [111] along it, 2 axes along it",
+                 plane parallel to the surface), 1 body diagonal [111] along it, 2 axes along it, \
+                 3 relaxed (body-fitted packing relaxed from a random fill seeded by sph.packing_seed)",
             )
+            .id(),
+        packing_seed: t
+            .integer("sph.packing_seed")
+            .parameter()
+            .start_int(0)
+            .range(0.0, 2147483647.0)
+            .describe("seed of the relaxed packing (sph.lattice = 3): the same seed gives the same particles")
             .id(),
         h_factor: t
             .real("sph.h_factor")
@@ -438,8 +447,16 @@ impl ProjectileModel {
             LatticeOrientation::from_code(code).ok_or_else(|| ModelError::OutOfRange {
                 name: "sph.lattice".into(),
                 value: code.to_string(),
-                allowed: "0 (oblique), 1 (diagonal) or 2 (axes)".into(),
+                allowed: "0 (oblique), 1 (diagonal), 2 (axes) or 3 (relaxed)".into(),
             })?;
+        let seed = io.int(i.packing_seed);
+        if seed < 0 {
+            return Err(ModelError::OutOfRange {
+                name: "sph.packing_seed".into(),
+                value: seed.to_string(),
+                allowed: "an integer >= 0".into(),
+            });
+        }
         Ok(SimConfig {
             diameter: io.real(i.diameter),
             velocity: io.real(i.velocity),
@@ -447,6 +464,7 @@ impl ProjectileModel {
             gap: io.real(i.gap),
             kernel,
             lattice,
+            packing_seed: seed as u64,
             h_factor: io.real(i.h_factor),
             cfl: io.real(i.cfl),
             av_alpha: io.real(i.av_alpha),

@@ -12,11 +12,11 @@
 //! interface in `docs/interface.md`).
 //!
 //! Modules, one concern each: [`kernel`] (quintic, cubic, Wendland behind
-//! [`kernel::Kernel`]), [`particles`] (structure of arrays, lattice sphere),
+//! [`kernel::Kernel`]), [`particles`] (structure of arrays, lattice sphere), [`packing`] (relaxed body-fitted sphere),
 //! [`neighbours`] (cell list + Verlet list), [`material`] (re-export of the
 //! shared `materials` crate: [`material::ConstitutiveModel`], Tippmann,
 //! elastic), [`ice`] (the model file), [`forces`] (pair loops), [`contact`], [`timestep`], [`integrator`],
-//! [`diagnostics`], [`vtk`], [`simulation`] (the step), [`run`], [`fmu`].
+//! [`diagnostics`], [`failure`] (where and when the stone first fails), [`vtk`], [`simulation`] (the step), [`run`], [`fmu`].
 //!
 //! # Using the library
 //!
@@ -50,11 +50,13 @@
 pub mod contact;
 pub mod diagnostics;
 pub mod error;
+pub mod failure;
 pub mod fmu;
 pub mod forces;
 pub mod integrator;
 pub mod kernel;
 pub mod neighbours;
+pub mod packing;
 pub mod particles;
 pub mod run;
 pub mod simulation;

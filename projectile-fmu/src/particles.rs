@@ -39,6 +39,11 @@ pub struct Particles {
     pub fc: Vec<V3>,
     /// Artificial-stress tensor `R_i` (Gray, Monaghan & Swift 2001) (Pa m^6/kg^2).
     pub r_art: Vec<Sym>,
+    /// Identity of each particle: its index at construction. The step may
+    /// reorder the arrays, so diagnostics that follow particles (e.g.
+    /// [`crate::failure::FailureLog`]) key on this, never on the index.
+    #[serde(default)]
+    pub id: Vec<u32>,
 }
 
 impl Particles {
@@ -69,6 +74,7 @@ impl Particles {
             l: vec![[0.0; 9]; n],
             fc: vec![[0.0; 3]; n],
             r_art: vec![[0.0; 6]; n],
+            id: (0..n as u32).collect(),
         }
     }
 
@@ -130,15 +136,21 @@ pub enum LatticeOrientation {
     /// spread over `2 a tan(17.6 deg) / v` (for a = 10 mm at 70 m/s: 90 us)
     /// instead of at once. The default.
     Oblique,
+    /// No lattice: a body-fitted packing relaxed from a seeded random fill
+    /// ([`crate::packing`], seed `SimConfig::packing_seed`), with no plane
+    /// and no stair-stepped surface.
+    Relaxed,
 }
 
 impl LatticeOrientation {
-    /// From the FMU parameter `sph.lattice`: 0 oblique, 1 diagonal, 2 axes.
+    /// From the FMU parameter `sph.lattice`: 0 oblique, 1 diagonal, 2 axes,
+    /// 3 relaxed.
     pub fn from_code(code: i32) -> Option<Self> {
         match code {
             0 => Some(Self::Oblique),
             1 => Some(Self::Diagonal),
             2 => Some(Self::Axes),
+            3 => Some(Self::Relaxed),
             _ => None,
         }
     }
@@ -149,7 +161,7 @@ impl LatticeOrientation {
 pub fn orient(pts: &mut [V3], centre: V3, orientation: LatticeOrientation) {
     let s2 = std::f64::consts::FRAC_1_SQRT_2;
     let [e1, e2, e3] = match orientation {
-        LatticeOrientation::Axes => return,
+        LatticeOrientation::Axes | LatticeOrientation::Relaxed => return,
         LatticeOrientation::Diagonal => {
             let s3 = 1.0 / 3f64.sqrt();
             let s6 = 1.0 / 6f64.sqrt();

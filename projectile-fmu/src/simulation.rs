@@ -70,6 +70,9 @@ pub struct SimConfig {
     /// How the lattice sits relative to the impact axis (see
     /// [`particles::LatticeOrientation`]; default oblique).
     pub lattice: LatticeOrientation,
+    /// Seed of the relaxed packing (`lattice = Relaxed`; see [`crate::packing`]).
+    #[serde(default)]
+    pub packing_seed: u64,
     /// Smoothing length over spacing, `h = h_factor dx` (1.0 for the quintic
     /// spline = support 3 dx, about 92 neighbours; 1.2-1.3 is usual for the
     /// 2h-support kernels).
@@ -109,6 +112,7 @@ impl Default for SimConfig {
             gap: 1.0e-4,
             kernel: KernelKind::Quintic,
             lattice: LatticeOrientation::Oblique,
+            packing_seed: 0,
             h_factor: 1.0,
             cfl: DEFAULT_CFL,
             av_alpha: 0.0,
@@ -239,6 +243,9 @@ pub struct Simulation {
     pub window_nodal_impulse: Vec<V3>,
     window_t0: f64,
     diag: Diagnostics,
+    /// Failure diagnostics, when enabled ([`Self::enable_failure_log`]).
+    #[serde(default)]
+    pub failure_log: Option<Box<crate::failure::FailureLog>>,
     /// Wall-clock seconds spent in: neighbour list, pass A (continuity and
     /// velocity gradient), material update, pass B (momentum + contact),
     /// diagnostics.
@@ -262,7 +269,18 @@ impl Simulation {
         cfg.validate()?;
         let d0 = cfg.contact_distance_factor * cfg.spacing;
         // lowest particle centre at gap + d0 (its contact "skin" touches at gap)
-        let mut pts = particles::lattice_sphere(cfg.diameter, cfg.spacing, [0.0; 3]);
+        let mut pts = if cfg.lattice == LatticeOrientation::Relaxed {
+            crate::packing::relaxed_sphere(
+                cfg.diameter,
+                cfg.spacing,
+                cfg.packing_seed,
+                cfg.kernel,
+                cfg.h_factor,
+            )?
+            .0
+        } else {
+            particles::lattice_sphere(cfg.diameter, cfg.spacing, [0.0; 3])
+        };
         particles::orient(&mut pts, [0.0; 3], cfg.lattice);
         let zmin = pts.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
         let cz = cfg.gap + d0 - zmin;
@@ -342,6 +360,7 @@ impl Simulation {
             window_nodal_impulse: Vec::new(),
             window_t0: 0.0,
             diag: Diagnostics::default(),
+            failure_log: None,
             phase_seconds: [0.0; 5],
             sr2: vec![[0.0; 6]; n],
             binv: vec![[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]; n],
@@ -497,6 +516,9 @@ impl Simulation {
         self.update_rates();
         let t2 = std::time::Instant::now();
         self.update_material(dt);
+        if let Some(log) = self.failure_log.as_mut() {
+            log.record(self.time, &self.particles);
+        }
         let t3 = std::time::Instant::now();
         self.compute_accelerations();
         let t4 = std::time::Instant::now();
@@ -831,6 +853,21 @@ impl Simulation {
             mean_neighbours: self.nl.total() as f64 / n as f64,
         };
         Ok(())
+    }
+
+    /// Start recording where and when the stone fails
+    /// ([`crate::failure::FailureLog`]) at tension `p_max` of the ice
+    /// model, to `t_end` every `sample_dt`, following `probes` (ids).
+    pub fn enable_failure_log(&mut self, t_end: f64, sample_dt: f64, probes: Vec<u32>) {
+        self.failure_log = Some(Box::new(crate::failure::FailureLog::new(
+            &self.particles,
+            self.cfg.ice.p_max,
+            self.cfg.diameter,
+            self.cfg.spacing,
+            t_end,
+            sample_dt,
+            probes,
+        )));
     }
 
     /// The diagnostics of the last step.
