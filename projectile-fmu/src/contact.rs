@@ -493,3 +493,66 @@ fn cross(a: V3, b: V3) -> V3 {
 fn norm(a: V3) -> f64 {
     dot(a, a).sqrt()
 }
+
+/// Hertz impact of an elastic sphere on a rigid half-space (McLaskey &
+/// Glaser 2012 eq. 7; data.md section 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hertz {
+    /// `F_max = 1.917 rho^0.6 d^-0.4 R^2 v^1.2` (N).
+    pub peak: f64,
+    /// `t_c = 4.53 (4 pi rho d / 3)^0.4 R v^-0.2` (s), `d = (1 - nu^2) / (pi E)`.
+    pub contact_time: f64,
+}
+
+/// Hertz's peak force and contact time for the stone of `cfg` on the rigid wall.
+pub fn hertz(cfg: &crate::SimConfig) -> Hertz {
+    use std::f64::consts::PI;
+    let r = 0.5 * cfg.diameter;
+    let rho = cfg.ice.rho;
+    let d = (1.0 - cfg.ice.nu * cfg.ice.nu) / (PI * cfg.ice.e);
+    let v = cfg.velocity;
+    Hertz {
+        peak: 1.917 * rho.powf(0.6) * d.powf(-0.4) * r * r * v.powf(1.2),
+        contact_time: 4.53 * (4.0 * PI * rho * d / 3.0).powf(0.4) * r * v.powf(-0.2),
+    }
+}
+
+/// A measured force pulse (see [`measure_pulse`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pulse {
+    /// Largest sample (N).
+    pub peak: f64,
+    /// Full width at half maximum over 0.566, the contact time of a
+    /// `sin^1.5(pi t / t_c)` pulse with the same width (s): insensitive to
+    /// the first-particle onset and to late rattling.
+    pub contact_time_fwhm: f64,
+    /// From the first to the last sample above 1% of the peak (s).
+    pub duration: f64,
+}
+
+/// Peak, FWHM contact time and duration of a pulse `(t, F)`; `None` when
+/// the record has no positive force or does not return below half the peak.
+pub fn measure_pulse(hist: &[(f64, f64)]) -> Option<Pulse> {
+    let peak = hist.iter().map(|h| h.1).fold(0.0, f64::max);
+    if peak <= 0.0 {
+        return None;
+    }
+    let half = 0.5 * peak;
+    let up = hist.iter().position(|h| h.1 >= half)?;
+    let down = hist.iter().rposition(|h| h.1 >= half)?;
+    if up == 0 || down + 1 >= hist.len() {
+        return None;
+    }
+    let cross = |k: usize| {
+        let (a, b) = (hist[k - 1], hist[k]);
+        a.0 + (b.0 - a.0) * (half - a.1) / (b.1 - a.1)
+    };
+    let fwhm = cross(down + 1) - cross(up);
+    let on = hist.iter().position(|h| h.1 > 0.01 * peak)?;
+    let off = hist.iter().rposition(|h| h.1 > 0.01 * peak)?;
+    Some(Pulse {
+        peak,
+        contact_time_fwhm: fwhm / 0.566,
+        duration: hist[off].0 - hist[on].0,
+    })
+}

@@ -19,10 +19,11 @@
 //! with `s = h / (16 max_j |r_j|)` (at most `h/16` per iteration, the
 //! SPHinXsys `RelaxationScaling`), and then bounds it to at least `dx/2`
 //! inside the surface (the SPHinXsys `ShapeSurfaceBounding`). For the
-//! sphere the exterior integral is exact: by the divergence theorem it is
+//! sphere the exterior integral is exact (a particle held on the bound
+//! keeps only the tangential part of its residual): by the divergence theorem it is
 //! `x_hat 2 pi R^2 int_0^pi W(|x - y|) cos(theta) sin(theta) d theta` over
 //! the sphere `|y| = R`, tabulated once in `|x|`. Iterations stop when the
-//! mean residual has not fallen by 1% over the last 100 iterations (or at
+//! mean residual has not fallen by 1% over the last [`PATIENCE`] iterations (or at
 //! [`MAX_ITERATIONS`]).
 //!
 //! Deterministic: the generator is SplitMix64 (Steele, Lea & Flood 2014)
@@ -37,6 +38,8 @@ use rayon::prelude::*;
 
 /// Upper bound of the relaxation iterations.
 pub const MAX_ITERATIONS: usize = 4000;
+/// Iterations without a 1% fall of the mean residual that end the relaxation.
+pub const PATIENCE: usize = 50;
 
 /// What the relaxation did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -189,6 +192,16 @@ fn relax<K: Kernel>(
                 }
             }
             *ri = [-2.0 * vol * g[0], -2.0 * vol * g[1], -2.0 * vol * g[2]];
+            // a particle held on the bound moves only along it: its outward
+            // residual is what the bound takes up, so it must not set the step
+            if rr >= r_in * (1.0 - 1e-12) {
+                let rad = (ri[0] * xi[0] + ri[1] * xi[1] + ri[2] * xi[2]) / rr;
+                if rad > 0.0 {
+                    for c in 0..3 {
+                        ri[c] -= rad * xi[c] / rr;
+                    }
+                }
+            }
         });
         let mut mean = 0.0;
         let mut rmax: f64 = 0.0;
@@ -203,7 +216,7 @@ fn relax<K: Kernel>(
             best = mean;
             best_it = it;
         }
-        if it >= best_it + 100 {
+        if it >= best_it + PATIENCE {
             converged = true;
             break;
         }
