@@ -27,12 +27,8 @@ pub enum Conv {
 /// SPH kernel codes of the projectile FMU (`sph.kernel`).
 pub const KERNEL_CODES: &[(&str, i64)] = &[("quintic", 0), ("cubic", 1), ("wendland", 2)];
 /// Lattice orientation codes of the projectile FMU (`sph.lattice`).
-pub const LATTICE_CODES: &[(&str, i64)] = &[
-    ("oblique", 0),
-    ("diagonal", 1),
-    ("axes", 2),
-    ("relaxed", 3),
-];
+pub const LATTICE_CODES: &[(&str, i64)] =
+    &[("oblique", 0), ("diagonal", 1), ("axes", 2), ("relaxed", 3)];
 /// Far-end codes of the sensor FMU (`bar.far_end`).
 pub const FAR_END_CODES: &[(&str, i64)] = &[("free", 0), ("fixed", 1), ("non-reflecting", 2)];
 
@@ -408,5 +404,26 @@ mod tests {
             lattice_param(&["projectile.lattice=axes"]),
             ParamValue::Int(2)
         );
+        assert_eq!(
+            lattice_param(&["projectile.lattice=relaxed"]),
+            ParamValue::Int(3)
+        );
+    }
+
+    #[test]
+    fn packing_seed_reaches_the_projectile() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let seed = |ov: &[&str]| {
+            let ov: Vec<Override> = ov.iter().map(|s| Override::parse(s).unwrap()).collect();
+            let s = Scenario::load(&root.join("models/scenarios/rigid-wall.toml"), &ov).unwrap();
+            projectile_params(&s)
+                .unwrap()
+                .into_iter()
+                .find(|(n, _)| n == "sph.packing_seed")
+                .expect("sph.packing_seed is passed to the projectile")
+                .1
+        };
+        assert_eq!(seed(&[]), ParamValue::Int(0));
+        assert_eq!(seed(&["projectile.packing_seed=42"]), ParamValue::Int(42));
     }
 }

@@ -103,7 +103,13 @@ fn main() {
     };
     let fmt_t = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{:.1}", t * 1e6));
     let fr = log.first_by_region();
-    let us = |t: f64| if t.is_finite() { format!("{:.1}", t * 1e6) } else { "-".into() };
+    let us = |t: f64| {
+        if t.is_finite() {
+            format!("{:.1}", t * 1e6)
+        } else {
+            "-".into()
+        }
+    };
     println!(
         "first reached by region: front {} side {} rear {} interior {} us",
         us(fr[0]),

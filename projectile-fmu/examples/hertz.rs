@@ -12,8 +12,12 @@ use projectile_fmu::{SimConfig, Simulation};
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let mut cfg = SimConfig::default();
-    cfg.spacing = args.get(1).map_or(cfg.spacing, |s| s.parse().expect("spacing_m"));
-    cfg.velocity = args.get(2).map_or(20.0, |s| s.parse().expect("velocity_mps"));
+    cfg.spacing = args
+        .get(1)
+        .map_or(cfg.spacing, |s| s.parse().expect("spacing_m"));
+    cfg.velocity = args
+        .get(2)
+        .map_or(20.0, |s| s.parse().expect("velocity_mps"));
     let env = |k: &str| std::env::var(k).ok().map(|v| v.parse::<f64>().expect(k));
     if let Some(v) = env("ROT") {
         cfg.lattice = LatticeOrientation::from_code(v as i32).expect("ROT: 0..3");

@@ -9,7 +9,9 @@ use projectile_fmu::packing::{nearest_neighbour_stats, relaxed_sphere};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let dx: f64 = args.get(1).map_or(2.78e-3, |s| s.parse().expect("spacing_m"));
+    let dx: f64 = args
+        .get(1)
+        .map_or(2.78e-3, |s| s.parse().expect("spacing_m"));
     let seed: u64 = args.get(2).map_or(0, |s| s.parse().expect("seed"));
     let d = 0.05;
     let t = std::time::Instant::now();

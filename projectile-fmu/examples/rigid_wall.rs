@@ -47,6 +47,9 @@ fn main() {
     if let Some(v) = env("ART") {
         cfg.artificial_stress = v;
     }
+    if let Some(v) = env("PS") {
+        cfg.penalty_scale = v;
+    }
     if let Some(v) = env("CFL") {
         cfg.cfl = v;
     }

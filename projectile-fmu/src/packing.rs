@@ -402,8 +402,10 @@ pub fn nearest_neighbour_stats(x: &[V3]) -> (f64, f64, f64) {
                     .iter()
                     .map(|&j| {
                         let q = x[j as usize];
-                        ((x[i][0] - q[0]).powi(2) + (x[i][1] - q[1]).powi(2) + (x[i][2] - q[2]).powi(2))
-                            .sqrt()
+                        ((x[i][0] - q[0]).powi(2)
+                            + (x[i][1] - q[1]).powi(2)
+                            + (x[i][2] - q[2]).powi(2))
+                        .sqrt()
                     })
                     .fold(f64::INFINITY, f64::min)
             })

@@ -19,7 +19,11 @@ fn pack(seed: u64, threads: usize) -> Vec<[f64; 3]> {
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| relaxed_sphere(D, DX, seed, KernelKind::Quintic, 1.0).unwrap().0)
+        .install(|| {
+            relaxed_sphere(D, DX, seed, KernelKind::Quintic, 1.0)
+                .unwrap()
+                .0
+        })
 }
 
 #[test]
@@ -37,7 +41,10 @@ fn same_seed_same_particles_for_any_thread_count() {
 fn packing_fills_the_sphere_with_the_right_count_and_spacing() {
     let (x, rep) = relaxed_sphere(D, DX, 0, KernelKind::Quintic, 1.0).unwrap();
     let n = sphere_count(D, DX);
-    assert_eq!(n, (std::f64::consts::PI / 6.0 * (D / DX).powi(3)).round() as usize);
+    assert_eq!(
+        n,
+        (std::f64::consts::PI / 6.0 * (D / DX).powi(3)).round() as usize
+    );
     assert_eq!(x.len(), n);
     assert!(rep.converged, "{rep:?}");
     assert!(rep.residual_end < 0.05 * rep.residual_start, "{rep:?}");
@@ -46,19 +53,38 @@ fn packing_fills_the_sphere_with_the_right_count_and_spacing() {
         .iter()
         .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
         .fold(0.0, f64::max);
-    assert!(rmax <= r_in * (1.0 + 1e-12), "a particle at {rmax} > R - dx/2 = {r_in}");
+    assert!(
+        rmax <= r_in * (1.0 + 1e-12),
+        "a particle at {rmax} > R - dx/2 = {r_in}"
+    );
     // body-fitted: the outer layer sits on the sphere R - dx/2
     let on_bound = x
         .iter()
         .filter(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() > r_in - 0.05 * DX)
         .count();
-    let area_share = 4.0 * std::f64::consts::PI * r_in * r_in * DX / (std::f64::consts::PI / 6.0 * D * D * D);
-    println!("relaxed: {rep:?}; {on_bound} of {n} on the bound (a layer of dx holds {:.0})", area_share * n as f64);
-    assert!(on_bound as f64 > 0.5 * area_share * n as f64, "{on_bound} particles on the bound");
+    let area_share =
+        4.0 * std::f64::consts::PI * r_in * r_in * DX / (std::f64::consts::PI / 6.0 * D * D * D);
+    println!(
+        "relaxed: {rep:?}; {on_bound} of {n} on the bound (a layer of dx holds {:.0})",
+        area_share * n as f64
+    );
+    assert!(
+        on_bound as f64 > 0.5 * area_share * n as f64,
+        "{on_bound} particles on the bound"
+    );
     let (min, mean, sd) = nearest_neighbour_stats(&x);
-    println!("nearest neighbour / dx: min {:.3} mean {:.3} sd {:.3}", min / DX, mean / DX, sd / DX);
+    println!(
+        "nearest neighbour / dx: min {:.3} mean {:.3} sd {:.3}",
+        min / DX,
+        mean / DX,
+        sd / DX
+    );
     assert!(min > 0.45 * DX, "closest pair {:.3} dx", min / DX);
-    assert!((0.8 * DX..0.95 * DX).contains(&mean), "mean {:.3} dx", mean / DX);
+    assert!(
+        (0.8 * DX..0.95 * DX).contains(&mean),
+        "mean {:.3} dx",
+        mean / DX
+    );
     assert!(sd < 0.1 * DX, "sd {:.3} dx", sd / DX);
 }
 
@@ -72,8 +98,17 @@ fn relaxed_stone_has_the_exact_mass() {
     let sim = Simulation::new(cfg.clone()).unwrap();
     let m = cfg.ice.rho * std::f64::consts::PI * D * D * D / 6.0;
     assert_eq!(sim.particles.len(), sphere_count(D, DX));
-    assert!((sim.mass() / m - 1.0).abs() < 1e-12, "mass {} vs {m}", sim.mass());
+    assert!(
+        (sim.mass() / m - 1.0).abs() < 1e-12,
+        "mass {} vs {m}",
+        sim.mass()
+    );
     // the lowest particle's contact skin touches the plane at the gap
-    let zmin = sim.particles.x.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
+    let zmin = sim
+        .particles
+        .x
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::INFINITY, f64::min);
     assert!((zmin - (cfg.gap + 0.5 * DX)).abs() < 1e-12);
 }

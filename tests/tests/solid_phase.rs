@@ -41,7 +41,10 @@ fn elastic_relaxed_stone_follows_hertz_through_the_scenario() {
     let half = 0.5 * peak;
     let up = y.iter().position(|&f| f >= half).unwrap();
     let down = y.iter().rposition(|&f| f >= half).unwrap();
-    assert!(up > 0 && down + 1 < y.len(), "the pulse is inside the record");
+    assert!(
+        up > 0 && down + 1 < y.len(),
+        "the pulse is inside the record"
+    );
     let cross = |k: usize| t[k - 1] + (t[k] - t[k - 1]) * (half - y[k - 1]) / (y[k] - y[k - 1]);
     let tc_sim = (cross(down + 1) - cross(up)) / 0.566;
     let (ef, et) = (peak / fmax - 1.0, tc_sim / tc - 1.0);
@@ -55,5 +58,9 @@ fn elastic_relaxed_stone_follows_hertz_through_the_scenario() {
         100.0 * et
     );
     assert!(ef.abs() <= 0.05, "peak {:+.1}% from Hertz", 100.0 * ef);
-    assert!(et.abs() <= 0.05, "contact time {:+.1}% from Hertz", 100.0 * et);
+    assert!(
+        et.abs() <= 0.05,
+        "contact time {:+.1}% from Hertz",
+        100.0 * et
+    );
 }
