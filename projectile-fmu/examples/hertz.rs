@@ -4,7 +4,7 @@
 //! contact law is the default's (critically damped unless `DAMP`).
 //!
 //! `cargo run --release -p projectile-fmu --example hertz -- [spacing_m] [velocity_mps]`
-//! with `ROT` (0 oblique, 1 diagonal, 2 axes, 3 relaxed), `SEED`, `DAMP`.
+//! with `ROT` (0 oblique, 1 diagonal, 2 axes, 3 relaxed), `SEED`, `DAMP`, `PS` (penalty stiffness scale).
 
 use projectile_fmu::particles::LatticeOrientation;
 use projectile_fmu::{SimConfig, Simulation};
@@ -27,6 +27,9 @@ fn main() {
     }
     if let Some(v) = env("DAMP") {
         cfg.contact_damping = v;
+    }
+    if let Some(v) = env("PS") {
+        cfg.penalty_scale = v;
     }
     cfg.ice.sigma0 = 1e10;
     cfg.ice.p_max = 1e10;

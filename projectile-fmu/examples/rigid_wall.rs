@@ -70,6 +70,12 @@ fn main() {
                 "particles {}  steps {}  dt {:.3e} s  neighbours {:.1}  wall {:.1} s",
                 r.particles, r.steps, r.dt, r.mean_neighbours, r.wall_seconds
             );
+            let (t, f): (Vec<f64>, Vec<f64>) = r.force.iter().copied().unzip();
+            if let Some(noise) = projectile_fmu::contact::force_noise(&t, &f, 50e-6) {
+                println!(
+                    "contact noise (rms of F - its 50 us mean, over the 50 us peak) {noise:.3}"
+                );
+            }
             println!(
                 "peak {:.1} N at {:.1} us; impulse {:.4} N s; failed {}",
                 r.peak_force,

@@ -556,3 +556,77 @@ pub fn measure_pulse(hist: &[(f64, f64)]) -> Option<Pulse> {
         duration: hist[off].0 - hist[on].0,
     })
 }
+
+/// Contact-force noise (issue 14 item 5): the rms over the record of the
+/// force minus its centred moving mean over `window_s` (full windows only:
+/// near the ends of the record the window is shifted inside it), divided
+/// by the largest moving mean (the band-limited peak, as `hail`'s
+/// `band_limited_peak`). `t` equally spaced. `None` when the record is
+/// shorter than the window or carries no positive force.
+pub fn force_noise(t: &[f64], f: &[f64], window_s: f64) -> Option<f64> {
+    if t.len() < 2 || t.len() != f.len() {
+        return None;
+    }
+    let dt = t[1] - t[0];
+    if dt.is_nan() || dt <= 0.0 {
+        return None;
+    }
+    let n = f.len();
+    let w = ((window_s / dt).round() as usize).max(1);
+    if w > n {
+        return None;
+    }
+    // prefix sums: mean of f[a..a+w]
+    let mut pre = vec![0.0; n + 1];
+    for k in 0..n {
+        pre[k + 1] = pre[k] + f[k];
+    }
+    let mean_from = |a: usize| (pre[a + w] - pre[a]) / w as f64;
+    let peak = (0..=n - w).map(mean_from).fold(f64::NEG_INFINITY, f64::max);
+    if peak.is_nan() || peak <= 0.0 {
+        return None;
+    }
+    let mut ss = 0.0;
+    for (k, fk) in f.iter().enumerate() {
+        let a = k.saturating_sub(w / 2).min(n - w);
+        let d = fk - mean_from(a);
+        ss += d * d;
+    }
+    Some((ss / n as f64).sqrt() / peak)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_of_a_sine_on_a_plateau_is_its_rms_over_the_mean() {
+        // 10 kN plateau with a 2 kN sine of period 5 us (10 periods per
+        // 50 us window: the moving mean is the plateau exactly)
+        let dt = 0.1e-6;
+        let t: Vec<f64> = (0..4000).map(|k| k as f64 * dt).collect();
+        let f: Vec<f64> = t
+            .iter()
+            .map(|&t| 1e4 + 2e3 * (2.0 * std::f64::consts::PI * t / 5e-6).sin())
+            .collect();
+        let r = force_noise(&t, &f, 50e-6).unwrap();
+        let expect = 2e3 / 2f64.sqrt() / 1e4;
+        assert!((r - expect).abs() < 1e-3 * expect, "{r} vs {expect}");
+        // a steady force has none
+        let g = vec![7e3; t.len()];
+        assert!(force_noise(&t, &g, 50e-6).unwrap() < 1e-12);
+        assert!(force_noise(&t[..10], &g[..10], 50e-6).is_none());
+    }
+
+    #[test]
+    fn hertz_of_the_reference_stone() {
+        // data.md section 4: 50 mm, E 9.38 GPa, nu 0.33, rho 900, at 70 m/s
+        let h = hertz(&crate::SimConfig::default());
+        assert!((h.peak / 188.0e3 - 1.0).abs() < 0.01, "{}", h.peak);
+        assert!(
+            (h.contact_time / 80.7e-6 - 1.0).abs() < 0.01,
+            "{}",
+            h.contact_time
+        );
+    }
+}
