@@ -46,6 +46,7 @@ fn info_declares_the_contract_variables() {
         "projectile.gap_m",
         "sph.kernel",
         "sph.lattice",
+        "sph.packing_seed",
         "sph.h_factor",
         "sph.cfl",
         "sph.av_alpha",
@@ -190,12 +191,18 @@ fn out_of_range_parameters_name_the_variable() {
         r => panic!("{r:?}"),
     }
     let mut io = Io::new(&info.variables);
-    io.set_int(id(&info, "sph.lattice"), 3);
+    io.set_int(id(&info, "sph.lattice"), 4);
     match m.setup(&mut io) {
         Err(ModelError::OutOfRange { name, allowed, .. }) => {
             assert_eq!(name, "sph.lattice");
-            assert!(allowed.contains("oblique"), "{allowed}");
+            assert!(allowed.contains("relaxed"), "{allowed}");
         }
+        r => panic!("{r:?}"),
+    }
+    let mut io = Io::new(&info.variables);
+    io.set_int(id(&info, "sph.packing_seed"), -1);
+    match m.setup(&mut io) {
+        Err(ModelError::OutOfRange { name, .. }) => assert_eq!(name, "sph.packing_seed"),
         r => panic!("{r:?}"),
     }
 }
