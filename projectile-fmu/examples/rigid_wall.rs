@@ -36,13 +36,19 @@ fn main() {
     }
     if let Some(v) = env("ROT") {
         cfg.lattice = LatticeOrientation::from_code(v as i32)
-            .expect("ROT: 0 oblique, 1 diagonal, 2 axes (the codes of sph.lattice)");
+            .expect("ROT: 0 oblique, 1 diagonal, 2 axes, 3 relaxed (the codes of sph.lattice)");
+    }
+    if let Some(v) = env("SEED") {
+        cfg.packing_seed = v as u64;
     }
     if let Some(v) = env("RS") {
         cfg.ice.rate_factor_scale = v;
     }
     if let Some(v) = env("ART") {
         cfg.artificial_stress = v;
+    }
+    if let Some(v) = env("PS") {
+        cfg.penalty_scale = v;
     }
     if let Some(v) = env("CFL") {
         cfg.cfl = v;
@@ -64,6 +70,12 @@ fn main() {
                 "particles {}  steps {}  dt {:.3e} s  neighbours {:.1}  wall {:.1} s",
                 r.particles, r.steps, r.dt, r.mean_neighbours, r.wall_seconds
             );
+            let (t, f): (Vec<f64>, Vec<f64>) = r.force.iter().copied().unzip();
+            if let Some(noise) = projectile_fmu::contact::force_noise(&t, &f, 50e-6) {
+                println!(
+                    "contact noise (rms of F - its 50 us mean, over the 50 us peak) {noise:.3}"
+                );
+            }
             println!(
                 "peak {:.1} N at {:.1} us; impulse {:.4} N s; failed {}",
                 r.peak_force,

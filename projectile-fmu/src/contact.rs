@@ -493,3 +493,140 @@ fn cross(a: V3, b: V3) -> V3 {
 fn norm(a: V3) -> f64 {
     dot(a, a).sqrt()
 }
+
+/// Hertz impact of an elastic sphere on a rigid half-space (McLaskey &
+/// Glaser 2012 eq. 7; data.md section 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hertz {
+    /// `F_max = 1.917 rho^0.6 d^-0.4 R^2 v^1.2` (N).
+    pub peak: f64,
+    /// `t_c = 4.53 (4 pi rho d / 3)^0.4 R v^-0.2` (s), `d = (1 - nu^2) / (pi E)`.
+    pub contact_time: f64,
+}
+
+/// Hertz's peak force and contact time for the stone of `cfg` on the rigid wall.
+pub fn hertz(cfg: &crate::SimConfig) -> Hertz {
+    use std::f64::consts::PI;
+    let r = 0.5 * cfg.diameter;
+    let rho = cfg.ice.rho;
+    let d = (1.0 - cfg.ice.nu * cfg.ice.nu) / (PI * cfg.ice.e);
+    let v = cfg.velocity;
+    Hertz {
+        peak: 1.917 * rho.powf(0.6) * d.powf(-0.4) * r * r * v.powf(1.2),
+        contact_time: 4.53 * (4.0 * PI * rho * d / 3.0).powf(0.4) * r * v.powf(-0.2),
+    }
+}
+
+/// A measured force pulse (see [`measure_pulse`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pulse {
+    /// Largest sample (N).
+    pub peak: f64,
+    /// Full width at half maximum over 0.566, the contact time of a
+    /// `sin^1.5(pi t / t_c)` pulse with the same width (s): insensitive to
+    /// the first-particle onset and to late rattling.
+    pub contact_time_fwhm: f64,
+    /// From the first to the last sample above 1% of the peak (s).
+    pub duration: f64,
+}
+
+/// Peak, FWHM contact time and duration of a pulse `(t, F)`; `None` when
+/// the record has no positive force or does not return below half the peak.
+pub fn measure_pulse(hist: &[(f64, f64)]) -> Option<Pulse> {
+    let peak = hist.iter().map(|h| h.1).fold(0.0, f64::max);
+    if peak <= 0.0 {
+        return None;
+    }
+    let half = 0.5 * peak;
+    let up = hist.iter().position(|h| h.1 >= half)?;
+    let down = hist.iter().rposition(|h| h.1 >= half)?;
+    if up == 0 || down + 1 >= hist.len() {
+        return None;
+    }
+    let cross = |k: usize| {
+        let (a, b) = (hist[k - 1], hist[k]);
+        a.0 + (b.0 - a.0) * (half - a.1) / (b.1 - a.1)
+    };
+    let fwhm = cross(down + 1) - cross(up);
+    let on = hist.iter().position(|h| h.1 > 0.01 * peak)?;
+    let off = hist.iter().rposition(|h| h.1 > 0.01 * peak)?;
+    Some(Pulse {
+        peak,
+        contact_time_fwhm: fwhm / 0.566,
+        duration: hist[off].0 - hist[on].0,
+    })
+}
+
+/// Contact-force noise (issue 14 item 5): the rms over the record of the
+/// force minus its centred moving mean over `window_s` (full windows only:
+/// near the ends of the record the window is shifted inside it), divided
+/// by the largest moving mean (the band-limited peak, as `hail`'s
+/// `band_limited_peak`). `t` equally spaced. `None` when the record is
+/// shorter than the window or carries no positive force.
+pub fn force_noise(t: &[f64], f: &[f64], window_s: f64) -> Option<f64> {
+    if t.len() < 2 || t.len() != f.len() {
+        return None;
+    }
+    let dt = t[1] - t[0];
+    if dt.is_nan() || dt <= 0.0 {
+        return None;
+    }
+    let n = f.len();
+    let w = ((window_s / dt).round() as usize).max(1);
+    if w > n {
+        return None;
+    }
+    // prefix sums: mean of f[a..a+w]
+    let mut pre = vec![0.0; n + 1];
+    for k in 0..n {
+        pre[k + 1] = pre[k] + f[k];
+    }
+    let mean_from = |a: usize| (pre[a + w] - pre[a]) / w as f64;
+    let peak = (0..=n - w).map(mean_from).fold(f64::NEG_INFINITY, f64::max);
+    if peak.is_nan() || peak <= 0.0 {
+        return None;
+    }
+    let mut ss = 0.0;
+    for (k, fk) in f.iter().enumerate() {
+        let a = k.saturating_sub(w / 2).min(n - w);
+        let d = fk - mean_from(a);
+        ss += d * d;
+    }
+    Some((ss / n as f64).sqrt() / peak)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_of_a_sine_on_a_plateau_is_its_rms_over_the_mean() {
+        // 10 kN plateau with a 2 kN sine of period 5 us (10 periods per
+        // 50 us window: the moving mean is the plateau exactly)
+        let dt = 0.1e-6;
+        let t: Vec<f64> = (0..4000).map(|k| k as f64 * dt).collect();
+        let f: Vec<f64> = t
+            .iter()
+            .map(|&t| 1e4 + 2e3 * (2.0 * std::f64::consts::PI * t / 5e-6).sin())
+            .collect();
+        let r = force_noise(&t, &f, 50e-6).unwrap();
+        let expect = 2e3 / 2f64.sqrt() / 1e4;
+        assert!((r - expect).abs() < 1e-3 * expect, "{r} vs {expect}");
+        // a steady force has none
+        let g = vec![7e3; t.len()];
+        assert!(force_noise(&t, &g, 50e-6).unwrap() < 1e-12);
+        assert!(force_noise(&t[..10], &g[..10], 50e-6).is_none());
+    }
+
+    #[test]
+    fn hertz_of_the_reference_stone() {
+        // data.md section 4: 50 mm, E 9.38 GPa, nu 0.33, rho 900, at 70 m/s
+        let h = hertz(&crate::SimConfig::default());
+        assert!((h.peak / 188.0e3 - 1.0).abs() < 0.01, "{}", h.peak);
+        assert!(
+            (h.contact_time / 80.7e-6 - 1.0).abs() < 0.01,
+            "{}",
+            h.contact_time
+        );
+    }
+}
