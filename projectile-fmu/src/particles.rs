@@ -119,6 +119,7 @@ impl Particles {
             l,
             fc,
             r_art,
+            id,
         } = self;
         gather(x, perm, &mut spare.x);
         gather(v, perm, &mut spare.v);
@@ -134,6 +135,7 @@ impl Particles {
         gather(l, perm, &mut spare.l);
         gather(fc, perm, &mut spare.fc);
         gather(r_art, perm, &mut spare.r_art);
+        gather(id, perm, &mut spare.id);
         std::mem::swap(self, spare);
     }
 }
