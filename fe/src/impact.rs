@@ -1,0 +1,698 @@
+//! The updated-Lagrangian explicit solid and the hailstone-on-a-rigid-wall
+//! run: an independent (finite-element) solution of the continuum model the
+//! SPH hailstone solves, for the solid phase of the impact (issue 14).
+//!
+//! - Elements: [`crate::ul`] (one-point hexahedron in the current
+//!   configuration, FB81 hourglass stiffness, optional bulk viscosity), the
+//!   material any [`materials::ConstitutiveModel`] (the Tippmann ice of
+//!   `models/ice/tippmann.toml`, the same code the SPH calls).
+//! - Mass: row-sum lumped, `m_I = rho0 int N_I dV` of the reference mesh.
+//! - Time integration: central differences in kick-drift-kick form (BLM box
+//!   6.1): `v^{n+1/2} = v^n + dt/2 a^n`, `x^{n+1} = x^n + dt v^{n+1/2}`,
+//!   element update, `v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}`; the step is
+//!   `safety * min_e dt_e` of the previous step's elements, never above the
+//!   initial one (the contact penalty below is scaled with it).
+//! - Rigid wall `z = 0`, frictionless, node-to-plane penalty: a node below
+//!   the wall receives `F_z = k_I (-z_I)` with `k_I = s m_I / dt0^2` (the
+//!   "soft constraint" penalty stiffness of LS-DYNA, Hallquist, LS-DYNA
+//!   Theory Manual, contact section, `k = SOFSCL m / dt^2`), `s = 0.5`
+//!   by default. The wall reaction is the sum of those forces; its impulse
+//!   is integrated with the same trapezoid as the velocities, so
+//!   `impulse = change of momentum` to round-off.
+//! - The run ends at the end time or when an element inverts (a Gauss-point
+//!   Jacobian `<= 0`), "until distortion ends it"; the end is reported, never
+//!   hidden.
+
+use crate::ball::{ball, HexMesh, MeshError};
+use crate::ul::{element_step, node_volumes, BulkViscosity, Nodes, UlElement, UlState};
+use materials::ConstitutiveModel;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Errors of the explicit solid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FeError {
+    #[error("{field} = {value} is not allowed: {allowed}")]
+    Parameter {
+        field: &'static str,
+        value: f64,
+        allowed: &'static str,
+    },
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    #[error("element {element} of the mesh: {message}")]
+    Element { element: usize, message: String },
+    #[error("unstable at t = {time:.4e} s: {quantity} is not finite")]
+    Unstable { time: f64, quantity: &'static str },
+    #[error("the solid ended at t = {time:.4e} s ({reason}); it cannot be advanced further")]
+    Ended { time: f64, reason: String },
+}
+
+/// Numerical settings of the updated-Lagrangian solid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct UlConfig {
+    /// FB81 hourglass stiffness coefficient `kappa` (dimensionless, > 0).
+    pub hourglass: f64,
+    /// Bulk viscosity.
+    pub bulk_viscosity: BulkViscosity,
+    /// Time-step safety factor on the element stable step, in (0, 1].
+    pub dt_safety: f64,
+    /// Wall penalty scale `s` of `k_I = s m_I / dt0^2`, in (0, 1].
+    pub wall_penalty: f64,
+}
+
+impl Default for UlConfig {
+    fn default() -> Self {
+        UlConfig {
+            hourglass: 0.1,
+            bulk_viscosity: BulkViscosity::ABAQUS,
+            dt_safety: 0.6,
+            wall_penalty: 0.5,
+        }
+    }
+}
+
+impl UlConfig {
+    fn validate(&self) -> Result<(), FeError> {
+        let bad = |field, value, allowed| Err(FeError::Parameter { field, value, allowed });
+        if !(self.hourglass.is_finite() && self.hourglass >= 0.0 && self.hourglass <= 1.0) {
+            return bad("hourglass", self.hourglass, "0 <= kappa <= 1");
+        }
+        let bv = self.bulk_viscosity;
+        if !(bv.linear.is_finite() && (0.0..=1.0).contains(&bv.linear)) {
+            return bad("bulk_viscosity.linear", bv.linear, "0 <= b1 <= 1");
+        }
+        if !(bv.quadratic.is_finite() && (0.0..=5.0).contains(&bv.quadratic)) {
+            return bad("bulk_viscosity.quadratic", bv.quadratic, "0 <= b2 <= 5");
+        }
+        if !(self.dt_safety > 0.0 && self.dt_safety <= 1.0) {
+            return bad("dt_safety", self.dt_safety, "0 < safety <= 1");
+        }
+        if !(self.wall_penalty > 0.0 && self.wall_penalty <= 1.0) {
+            return bad("wall_penalty", self.wall_penalty, "0 < s <= 1");
+        }
+        Ok(())
+    }
+}
+
+/// Energies of the solid (J).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Energies {
+    pub kinetic: f64,
+    /// Recoverable elastic energy of the material points.
+    pub elastic: f64,
+    /// Plastic work and elastic energy released at failure.
+    pub dissipated: f64,
+    pub hourglass: f64,
+    /// Bulk-viscosity work.
+    pub viscous: f64,
+    /// Energy stored in the wall penalty springs.
+    pub contact: f64,
+    /// Kinetic energy at the start.
+    pub initial: f64,
+}
+
+impl Energies {
+    /// Sum of all terms.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.elastic + self.dissipated + self.hourglass + self.viscous + self.contact
+    }
+    /// `(total - initial) / initial`.
+    pub fn balance_error(&self) -> f64 {
+        (self.total() - self.initial) / self.initial
+    }
+}
+
+/// An element that failed, located relative to the stone.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FailurePoint {
+    /// Element index.
+    pub element: usize,
+    /// Element centroid (m).
+    pub centroid: [f64; 3],
+    /// Distance of the centroid from the stone's centre of mass / the
+    /// stone's initial radius.
+    pub r_over_radius: f64,
+    /// Polar angle of the centroid from the impact axis (degrees): 0 at the
+    /// contact pole (-z), 180 at the rear.
+    pub polar_deg: f64,
+}
+
+/// Where and when failure started.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FirstFailure {
+    /// Time of the step in which the first elements failed (s).
+    pub time: f64,
+    /// The elements that failed in that step.
+    pub points: Vec<FailurePoint>,
+}
+
+/// How [`UlSolid::advance_to`] ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Advance {
+    /// The target time was reached.
+    Reached,
+    /// An element inverted at the given time (the state is that of the last
+    /// completed step); the solid cannot continue.
+    Distorted { time: f64, element: usize },
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct ElemOut {
+    dt: f64,
+    inverted: bool,
+    newly_failed: bool,
+}
+
+/// The updated-Lagrangian explicit solid on the rigid wall `z = 0`.
+#[derive(Debug)]
+pub struct UlSolid<M: ConstitutiveModel> {
+    model: M,
+    cfg: UlConfig,
+    /// Node positions, velocities, accelerations (full step).
+    pub x: Vec<[f64; 3]>,
+    pub v: Vec<[f64; 3]>,
+    a: Vec<[f64; 3]>,
+    /// Lumped nodal masses (kg).
+    pub mass: Vec<f64>,
+    /// Elements and their states.
+    pub elements: Vec<UlElement>,
+    pub states: Vec<UlState>,
+    node_off: Vec<u32>,
+    node_ref: Vec<(u32, u8)>,
+    fbuf: Vec<Nodes>,
+    eout: Vec<ElemOut>,
+    xh: Vec<[f64; 3]>,
+    xm: Vec<[f64; 3]>,
+    k_wall: Vec<f64>,
+    /// Current time (s), steps taken, next step (s), initial step (s).
+    pub time: f64,
+    pub steps: u64,
+    dt_next: f64,
+    pub dt0: f64,
+    /// Wall reaction now (N, +z) and its time integral (N s).
+    pub wall_force: f64,
+    pub wall_impulse: f64,
+    total_volume0: f64,
+    failed_volume0: f64,
+    radius: f64,
+    first_failure: Option<FirstFailure>,
+    initial_kinetic: f64,
+    ended: Option<(f64, String)>,
+}
+
+impl<M: ConstitutiveModel> UlSolid<M> {
+    /// The solid of `mesh`, every node moving at `velocity`, unstressed.
+    /// `radius` scales the reported failure radius (`r / radius`).
+    pub fn new(
+        mesh: &HexMesh,
+        model: M,
+        cfg: UlConfig,
+        velocity: [f64; 3],
+        radius: f64,
+    ) -> Result<Self, FeError> {
+        cfg.validate()?;
+        for (c, field) in velocity.iter().zip(["velocity.x", "velocity.y", "velocity.z"]) {
+            if !c.is_finite() {
+                return Err(FeError::Parameter {
+                    field,
+                    value: *c,
+                    allowed: "a finite velocity",
+                });
+            }
+        }
+        let nn = mesh.nodes.len();
+        let rho0 = model.rho0();
+        let c0 = model.wave_speed();
+        let mut mass = vec![0.0; nn];
+        let mut elements = Vec::with_capacity(mesh.elements.len());
+        let mut dt0 = f64::INFINITY;
+        for (e, conn) in mesh.elements.iter().enumerate() {
+            if conn.iter().any(|&n| n as usize >= nn) {
+                return Err(FeError::Element {
+                    element: e,
+                    message: "node index out of range".into(),
+                });
+            }
+            let xe = mesh.element_nodes(e);
+            let (nv, vol) =
+                node_volumes(&xe).map_err(|message| FeError::Element { element: e, message })?;
+            for k in 0..8 {
+                mass[conn[k] as usize] += rho0 * nv[k];
+            }
+            elements.push(UlElement {
+                nodes: *conn,
+                v0: vol,
+            });
+            dt0 = dt0.min(crate::ul::char_length(&xe, vol) / c0);
+        }
+        if let Some(n) = mass.iter().position(|&m| m <= 0.0) {
+            return Err(FeError::Element {
+                element: 0,
+                message: format!("node {n} belongs to no element"),
+            });
+        }
+        dt0 *= cfg.dt_safety;
+        // node -> (element, local) in element order: a fixed-order gather
+        let mut count = vec![0u32; nn + 1];
+        for el in &elements {
+            for &n in &el.nodes {
+                count[n as usize + 1] += 1;
+            }
+        }
+        for i in 0..nn {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count.clone();
+        let mut node_ref = vec![(0u32, 0u8); count[nn] as usize];
+        for (e, el) in elements.iter().enumerate() {
+            for (k, &n) in el.nodes.iter().enumerate() {
+                node_ref[fill[n as usize] as usize] = (e as u32, k as u8);
+                fill[n as usize] += 1;
+            }
+        }
+        let k_wall = mass.iter().map(|m| cfg.wall_penalty * m / (dt0 * dt0)).collect();
+        let total_volume0 = elements.iter().map(|e| e.v0).sum();
+        let initial_kinetic = 0.5
+            * mass.iter().sum::<f64>()
+            * (velocity[0] * velocity[0] + velocity[1] * velocity[1] + velocity[2] * velocity[2]);
+        let ne = elements.len();
+        let mut s = UlSolid {
+            model,
+            cfg,
+            x: mesh.nodes.clone(),
+            v: vec![velocity; nn],
+            a: vec![[0.0; 3]; nn],
+            mass,
+            states: vec![UlState::default(); ne],
+            elements,
+            node_off: count,
+            node_ref,
+            fbuf: vec![[[0.0; 3]; 8]; ne],
+            eout: vec![ElemOut::default(); ne],
+            xh: vec![[0.0; 3]; nn],
+            xm: vec![[0.0; 3]; nn],
+            k_wall,
+            time: 0.0,
+            steps: 0,
+            dt_next: dt0,
+            dt0,
+            wall_force: 0.0,
+            wall_impulse: 0.0,
+            total_volume0,
+            failed_volume0: 0.0,
+            radius,
+            first_failure: None,
+            initial_kinetic,
+            ended: None,
+        };
+        // initial accelerations: unstressed, only the wall can act
+        s.wall_force = Self::wall_forces(&s.x, &s.k_wall, &s.mass, &mut s.a);
+        Ok(s)
+    }
+
+    /// The material model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// Contact accelerations of the wall into `a` (overwriting it) and the
+    /// total reaction.
+    fn wall_forces(x: &[[f64; 3]], k: &[f64], m: &[f64], a: &mut [[f64; 3]]) -> f64 {
+        let mut total = 0.0;
+        for i in 0..x.len() {
+            let fz = if x[i][2] < 0.0 { -k[i] * x[i][2] } else { 0.0 };
+            a[i] = [0.0, 0.0, fz / m[i]];
+            total += fz;
+        }
+        total
+    }
+
+    /// One step of at most `dt_max`. Returns `Some(element)` when an element
+    /// inverted (the step is not taken and the solid ends).
+    pub fn step(&mut self, dt_max: f64) -> Result<Option<usize>, FeError> {
+        if let Some((time, reason)) = &self.ended {
+            return Err(FeError::Ended {
+                time: *time,
+                reason: reason.clone(),
+            });
+        }
+        let dt = self.dt_next.min(self.dt0).min(dt_max);
+        let h = 0.5 * dt;
+        // kick and drift (positions at mid-step and end)
+        {
+            let (v, a) = (&mut self.v, &self.a);
+            let (xh, xm, x) = (&mut self.xh, &mut self.xm, &self.x);
+            v.par_iter_mut()
+                .zip(a.par_iter())
+                .zip(xh.par_iter_mut().zip(xm.par_iter_mut()))
+                .zip(x.par_iter())
+                .for_each(|(((vi, ai), (xhi, xmi)), xi)| {
+                    for c in 0..3 {
+                        vi[c] += h * ai[c];
+                        xmi[c] = xi[c] + h * vi[c];
+                        xhi[c] = xi[c] + dt * vi[c];
+                    }
+                });
+        }
+        // elements
+        {
+            let model = &self.model;
+            let (khg, bulk) = (self.cfg.hourglass, self.cfg.bulk_viscosity);
+            let (xh, xm, v) = (&self.xh, &self.xm, &self.v);
+            self.elements
+                .par_iter()
+                .zip(self.states.par_iter_mut())
+                .zip(self.fbuf.par_iter_mut().zip(self.eout.par_iter_mut()))
+                .for_each(|((el, st), (fb, out))| {
+                    let mut xn = [[0.0; 3]; 8];
+                    let mut xmid = [[0.0; 3]; 8];
+                    let mut ve = [[0.0; 3]; 8];
+                    for k in 0..8 {
+                        let n = el.nodes[k] as usize;
+                        xn[k] = xh[n];
+                        xmid[k] = xm[n];
+                        ve[k] = v[n];
+                    }
+                    let was = st.mat.failed;
+                    let ev = element_step(model, el, khg, bulk, &xmid, &xn, &ve, dt, st);
+                    *fb = ev.f;
+                    *out = ElemOut {
+                        dt: ev.dt_crit,
+                        inverted: ev.min_jacobian <= 0.0 || !(ev.volume > 0.0),
+                        newly_failed: st.mat.failed && !was,
+                    };
+                });
+        }
+        if let Some(e) = self.eout.iter().position(|o| o.inverted) {
+            // undo the kick so the state is that of the last completed step
+            let (v, a) = (&mut self.v, &self.a);
+            v.par_iter_mut().zip(a.par_iter()).for_each(|(vi, ai)| {
+                for c in 0..3 {
+                    vi[c] -= h * ai[c];
+                }
+            });
+            self.ended = Some((self.time, format!("element {e} inverted")));
+            return Ok(Some(e));
+        }
+        // gather internal forces, wall, second kick
+        let f_old = self.wall_force;
+        let f_new = Self::wall_forces(&self.xh, &self.k_wall, &self.mass, &mut self.a);
+        {
+            let (off, refs, fb, m) = (&self.node_off, &self.node_ref, &self.fbuf, &self.mass);
+            self.a
+                .par_iter_mut()
+                .zip(self.v.par_iter_mut())
+                .enumerate()
+                .for_each(|(n, (ai, vi))| {
+                    let mut f = [0.0; 3];
+                    for &(e, k) in &refs[off[n] as usize..off[n + 1] as usize] {
+                        let fe = fb[e as usize][k as usize];
+                        f[0] += fe[0];
+                        f[1] += fe[1];
+                        f[2] += fe[2];
+                    }
+                    let im = 1.0 / m[n];
+                    for c in 0..3 {
+                        ai[c] -= f[c] * im;
+                        vi[c] += h * ai[c];
+                    }
+                });
+        }
+        std::mem::swap(&mut self.x, &mut self.xh);
+        self.wall_force = f_new;
+        self.wall_impulse += h * (f_old + f_new);
+        self.time += dt;
+        self.steps += 1;
+        if !f_new.is_finite() {
+            return Err(FeError::Unstable {
+                time: self.time,
+                quantity: "the wall force",
+            });
+        }
+        let dtc = self.eout.iter().fold(f64::INFINITY, |m, o| m.min(o.dt));
+        if !(dtc.is_finite() && dtc > 0.0) {
+            return Err(FeError::Unstable {
+                time: self.time,
+                quantity: "the element stable step",
+            });
+        }
+        self.dt_next = self.cfg.dt_safety * dtc;
+        // failure bookkeeping (sequential: reproducible sums)
+        let mut any_new = false;
+        for (o, el) in self.eout.iter().zip(&self.elements) {
+            if o.newly_failed {
+                self.failed_volume0 += el.v0;
+                any_new = true;
+            }
+        }
+        if any_new && self.first_failure.is_none() {
+            let com = self.centre_of_mass();
+            let points = self
+                .eout
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| o.newly_failed)
+                .map(|(e, _)| self.failure_point(e, com))
+                .collect();
+            self.first_failure = Some(FirstFailure {
+                time: self.time,
+                points,
+            });
+        }
+        Ok(None)
+    }
+
+    /// Advance to `t_end` (steps shortened to land on it).
+    pub fn advance_to(&mut self, t_end: f64) -> Result<Advance, FeError> {
+        while self.time < t_end * (1.0 - 1e-14) {
+            if let Some(e) = self.step(t_end - self.time)? {
+                return Ok(Advance::Distorted {
+                    time: self.time,
+                    element: e,
+                });
+            }
+        }
+        Ok(Advance::Reached)
+    }
+
+    /// Centre of mass (m).
+    pub fn centre_of_mass(&self) -> [f64; 3] {
+        let mut c = [0.0; 3];
+        let mut mt = 0.0;
+        for (x, m) in self.x.iter().zip(&self.mass) {
+            for k in 0..3 {
+                c[k] += m * x[k];
+            }
+            mt += m;
+        }
+        [c[0] / mt, c[1] / mt, c[2] / mt]
+    }
+
+    /// Centroid of element `e` (m).
+    pub fn centroid(&self, e: usize) -> [f64; 3] {
+        let mut c = [0.0; 3];
+        for &n in &self.elements[e].nodes {
+            for k in 0..3 {
+                c[k] += 0.125 * self.x[n as usize][k];
+            }
+        }
+        c
+    }
+
+    /// Element `e` located relative to the centre of mass `com`.
+    pub fn failure_point(&self, e: usize, com: [f64; 3]) -> FailurePoint {
+        let c = self.centroid(e);
+        let d = [c[0] - com[0], c[1] - com[1], c[2] - com[2]];
+        let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let polar = if r > 0.0 {
+            (-d[2] / r).clamp(-1.0, 1.0).acos().to_degrees()
+        } else {
+            0.0
+        };
+        FailurePoint {
+            element: e,
+            centroid: c,
+            r_over_radius: r / self.radius,
+            polar_deg: polar,
+        }
+    }
+
+    /// Failed share of the stone's volume (reference volumes, i.e. of its mass).
+    pub fn failed_fraction(&self) -> f64 {
+        self.failed_volume0 / self.total_volume0
+    }
+
+    /// The first failure, if any element has failed.
+    pub fn first_failure(&self) -> Option<&FirstFailure> {
+        self.first_failure.as_ref()
+    }
+
+    /// Total momentum (N s).
+    pub fn momentum(&self) -> [f64; 3] {
+        let mut p = [0.0; 3];
+        for (v, m) in self.v.iter().zip(&self.mass) {
+            for k in 0..3 {
+                p[k] += m * v[k];
+            }
+        }
+        p
+    }
+
+    /// Total mass (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+
+    /// The energies now.
+    pub fn energies(&self) -> Energies {
+        let mut e = Energies {
+            initial: self.initial_kinetic,
+            ..Energies::default()
+        };
+        for (v, m) in self.v.iter().zip(&self.mass) {
+            e.kinetic += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        }
+        let rho0 = self.model.rho0();
+        for (el, st) in self.elements.iter().zip(&self.states) {
+            let xe: Nodes = std::array::from_fn(|k| self.x[el.nodes[k] as usize]);
+            let vol = crate::ul::Gradient::new(&xe).volume;
+            let m = rho0 * el.v0;
+            e.elastic += self.model.elastic_energy(m, m / vol, &st.mat);
+            e.dissipated += st.dissipated;
+            e.hourglass += st.hourglass_work;
+            e.viscous += st.viscous_work;
+        }
+        for (x, k) in self.x.iter().zip(&self.k_wall) {
+            if x[2] < 0.0 {
+                e.contact += 0.5 * k * x[2] * x[2];
+            }
+        }
+        e
+    }
+}
+
+/// The hailstone-on-a-rigid-wall run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImpactConfig {
+    /// Stone diameter (m).
+    pub diameter: f64,
+    /// Impact speed (m/s), along -z.
+    pub velocity: f64,
+    /// Core divisions of the cube-sphere mesh ([`crate::ball::ball`]).
+    pub divisions: usize,
+    /// End time (s).
+    pub t_end: f64,
+    /// Output interval (s): each sample is the mean wall force over it.
+    pub dt_out: f64,
+    /// Solver settings.
+    pub solver: UlConfig,
+}
+
+impl Default for ImpactConfig {
+    fn default() -> Self {
+        ImpactConfig {
+            diameter: 0.05,
+            velocity: 70.0,
+            divisions: 16,
+            t_end: 5e-5,
+            dt_out: 1e-6,
+            solver: UlConfig::default(),
+        }
+    }
+}
+
+/// One output sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// End of the interval (s).
+    pub time: f64,
+    /// Mean wall force over the interval (N).
+    pub force: f64,
+    /// Failed volume fraction at the end of the interval.
+    pub failed_fraction: f64,
+    /// Energies at the end of the interval.
+    pub energies: Energies,
+    /// Momentum along z (N s).
+    pub momentum_z: f64,
+}
+
+/// What an impact run produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImpactRun {
+    pub config: ImpactConfig,
+    pub samples: Vec<Sample>,
+    pub first_failure: Option<FirstFailure>,
+    /// `None` when the end time was reached; otherwise why and when the run
+    /// stopped early.
+    pub ended_early: Option<(f64, String)>,
+    pub nodes: usize,
+    pub elements: usize,
+    pub steps: u64,
+    pub dt0: f64,
+    pub mass: f64,
+    pub wall_impulse: f64,
+}
+
+/// Run the stone of `cfg` with `model` onto the wall: the ball's lowest
+/// node starts on `z = 0`, so contact begins at `t = 0`.
+pub fn run_impact<M: ConstitutiveModel>(cfg: &ImpactConfig, model: M) -> Result<ImpactRun, FeError> {
+    if !(cfg.velocity.is_finite() && cfg.velocity >= 0.0) {
+        return Err(FeError::Parameter {
+            field: "velocity",
+            value: cfg.velocity,
+            allowed: "a finite speed >= 0",
+        });
+    }
+    if !(cfg.t_end.is_finite() && cfg.t_end > 0.0) {
+        return Err(FeError::Parameter {
+            field: "t_end",
+            value: cfg.t_end,
+            allowed: "a finite time > 0",
+        });
+    }
+    if !(cfg.dt_out.is_finite() && cfg.dt_out > 0.0 && cfg.dt_out <= cfg.t_end) {
+        return Err(FeError::Parameter {
+            field: "dt_out",
+            value: cfg.dt_out,
+            allowed: "0 < dt_out <= t_end",
+        });
+    }
+    let r = 0.5 * cfg.diameter;
+    let mesh = ball(cfg.diameter, cfg.divisions, [0.0, 0.0, r])?;
+    let mut s = UlSolid::new(&mesh, model, cfg.solver, [0.0, 0.0, -cfg.velocity], r)?;
+    let n_out = (cfg.t_end / cfg.dt_out).round().max(1.0) as usize;
+    let mut samples = Vec::with_capacity(n_out);
+    let mut ended_early = None;
+    for k in 1..=n_out {
+        let t = k as f64 * cfg.dt_out;
+        let j0 = s.wall_impulse;
+        let t0 = s.time;
+        match s.advance_to(t)? {
+            Advance::Reached => {}
+            Advance::Distorted { time, element } => {
+                ended_early = Some((time, format!("element {element} inverted")));
+                break;
+            }
+        }
+        samples.push(Sample {
+            time: s.time,
+            force: (s.wall_impulse - j0) / (s.time - t0),
+            failed_fraction: s.failed_fraction(),
+            energies: s.energies(),
+            momentum_z: s.momentum()[2],
+        });
+    }
+    Ok(ImpactRun {
+        config: cfg.clone(),
+        samples,
+        first_failure: s.first_failure().cloned(),
+        ended_early,
+        nodes: mesh.nodes.len(),
+        elements: mesh.elements.len(),
+        steps: s.steps,
+        dt0: s.dt0,
+        mass: s.total_mass(),
+        wall_impulse: s.wall_impulse,
+    })
+}

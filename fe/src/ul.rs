@@ -1,0 +1,593 @@
+//! The one-point hexahedron in the current configuration: the
+//! updated-Lagrangian (large-deformation) element of the explicit solid
+//! ([`crate::impact`]), next to the small-strain total-Lagrangian element of
+//! the bar.
+//!
+//! References:
+//! - D. P. Flanagan, T. Belytschko, "A uniform strain hexahedron and
+//!   quadrilateral with orthogonal hourglass control", IJNME 17 (1981)
+//!   679-706 ("FB81").
+//! - T. Belytschko, W. K. Liu, B. Moran, "Nonlinear Finite Elements for
+//!   Continua and Structures", Wiley 2000, box 4.1 and section 8.7 ("BLM").
+//!
+//! Per element and step (BLM box 6.1 with the one-point hexahedron):
+//! - the uniform gradient `b_iI = int dN_I/dx_i dV = dV/dx_iI` (FB81 eqs.
+//!   13-16) of the *current* node coordinates, and `V = b_1I x_1I`;
+//!   `B = b / V`. It is exact for every linear velocity field, so a
+//!   homogeneous deformation rate gives the exact `L` (patch test);
+//! - the velocity gradient `L_ij = v_iI B_jI` with `B` of the mid-step
+//!   geometry `x^{n+1/2}` (so a rigid rotation gives a skew `L` and, with the
+//!   Jaumann rate, no stress), the density `rho = rho0 V0 / V` of the
+//!   end-of-step volume, and the Cauchy stress from the shared
+//!   [`materials::ConstitutiveModel`] (rate form, one [`MatState`] per
+//!   element);
+//! - the internal force `f_iI = V sigma_ij B_jI = sigma_ij b_jI` (BLM eq.
+//!   4.5.23 at the one point) plus the FB81 hourglass force in stiffness
+//!   form, integrated in rate form in the current configuration:
+//!   `Q_ia += k dt qdot_ia`, `qdot_ia = v_iI gamma_aI`, `f_iI += Q_ia gamma_aI`,
+//!   `gamma_aI = (h_aI - (h_a . x_j) B_jI) / 8` (FB81 eq. 32) orthogonal to
+//!   every linear field, so a homogeneous deformation has no hourglass
+//!   force; `k = kappa (K + 4G/3) V B_jJ B_jJ` (the FB81 scaling the bar
+//!   uses, `kappa` dimensionless);
+//! - an optional bulk viscosity (the Abaqus/Explicit form, Abaqus Theory
+//!   Manual 3.4.5 / Wilkins 1980): `q = rho l (b1 c eps_v' ... )`, see
+//!   [`BulkViscosity`], added to the pressure of the forces only;
+//! - the element's stable step `l / (xi + sqrt(xi^2 + c^2))`, `l = V / A_max`
+//!   (BLM eq. 6.3.40 with the bulk-viscosity correction of the Abaqus
+//!   manual), `c^2 = (K + 4G/3) / rho` of the current density.
+
+use materials::{ConstitutiveModel, MatState};
+use serde::{Deserialize, Serialize};
+
+/// Natural coordinates of the 8 nodes (nodes 0-3 the face zeta = -1
+/// counter-clockwise seen from zeta = +1, nodes 4-7 the face zeta = +1).
+pub const XI: [[f64; 3]; 8] = [
+    [-1.0, -1.0, -1.0],
+    [1.0, -1.0, -1.0],
+    [1.0, 1.0, -1.0],
+    [-1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0],
+    [1.0, -1.0, 1.0],
+    [1.0, 1.0, 1.0],
+    [-1.0, 1.0, 1.0],
+];
+
+/// The six faces, local nodes counter-clockwise seen from outside.
+pub const FACES: [[usize; 4]; 6] = [
+    [0, 3, 2, 1],
+    [4, 5, 6, 7],
+    [0, 1, 5, 4],
+    [1, 2, 6, 5],
+    [2, 3, 7, 6],
+    [3, 0, 4, 7],
+];
+
+/// FB81 eq. (21) hourglass base vectors at the nodes:
+/// `h1 = eta zeta, h2 = zeta xi, h3 = xi eta, h4 = xi eta zeta`.
+pub const HG: [[f64; 8]; 4] = [
+    [1.0, 1.0, -1.0, -1.0, -1.0, -1.0, 1.0, 1.0],
+    [1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0],
+    [1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0],
+    [-1.0, 1.0, -1.0, 1.0, 1.0, -1.0, 1.0, -1.0],
+];
+
+/// Nodal coordinates or velocities of one element, `x[I][i]`.
+pub type Nodes = [[f64; 3]; 8];
+
+/// Natural derivatives `dN_I/dxi_k` of the trilinear shape functions and
+/// the shape functions at a point.
+#[inline(always)]
+fn shape(p: [f64; 3]) -> ([f64; 8], [[f64; 3]; 8]) {
+    let mut n = [0.0; 8];
+    let mut d = [[0.0; 3]; 8];
+    for (i, c) in XI.iter().enumerate() {
+        let a = 1.0 + c[0] * p[0];
+        let b = 1.0 + c[1] * p[1];
+        let e = 1.0 + c[2] * p[2];
+        n[i] = 0.125 * a * b * e;
+        d[i] = [
+            0.125 * c[0] * b * e,
+            0.125 * a * c[1] * e,
+            0.125 * a * b * c[2],
+        ];
+    }
+    (n, d)
+}
+
+/// The current-configuration kinematics of one element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gradient {
+    /// `b[i][I] = int dN_I/dx_i dV` (m^2); `B = b / V`.
+    pub b: [[f64; 8]; 3],
+    /// Volume (m^3), exact for the trilinear map.
+    pub volume: f64,
+    /// Smallest Jacobian determinant of the 2x2x2 Gauss points (m^3 per
+    /// unit natural volume); `<= 0` means the element has inverted.
+    pub min_jacobian: f64,
+}
+
+impl Gradient {
+    /// `b` and `V` of the nodes `x`: `int dN_I/dx_i dV = sum_g dN_I/dxi_k
+    /// cof(J)_ik` over the 2x2x2 Gauss points (unit weights), exact since
+    /// the integrand is of degree <= 3 per natural direction.
+    pub fn new(x: &Nodes) -> Self {
+        let g = 1.0 / 3f64.sqrt();
+        let mut b = [[0.0; 8]; 3];
+        let mut min_j = f64::INFINITY;
+        for gp in XI.iter() {
+            let (_, d) = shape([gp[0] * g, gp[1] * g, gp[2] * g]);
+            let mut j = [[0.0; 3]; 3];
+            for a in 0..8 {
+                for i in 0..3 {
+                    for k in 0..3 {
+                        j[i][k] += x[a][i] * d[a][k];
+                    }
+                }
+            }
+            // cofactors: cof[i][k] = d det / d J_ik
+            let cof = [
+                [
+                    j[1][1] * j[2][2] - j[1][2] * j[2][1],
+                    j[1][2] * j[2][0] - j[1][0] * j[2][2],
+                    j[1][0] * j[2][1] - j[1][1] * j[2][0],
+                ],
+                [
+                    j[0][2] * j[2][1] - j[0][1] * j[2][2],
+                    j[0][0] * j[2][2] - j[0][2] * j[2][0],
+                    j[0][1] * j[2][0] - j[0][0] * j[2][1],
+                ],
+                [
+                    j[0][1] * j[1][2] - j[0][2] * j[1][1],
+                    j[0][2] * j[1][0] - j[0][0] * j[1][2],
+                    j[0][0] * j[1][1] - j[0][1] * j[1][0],
+                ],
+            ];
+            let det = j[0][0] * cof[0][0] + j[0][1] * cof[0][1] + j[0][2] * cof[0][2];
+            min_j = min_j.min(det);
+            for a in 0..8 {
+                for i in 0..3 {
+                    b[i][a] += d[a][0] * cof[i][0] + d[a][1] * cof[i][1] + d[a][2] * cof[i][2];
+                }
+            }
+        }
+        let volume = (0..8).map(|a| b[0][a] * x[a][0]).sum::<f64>();
+        Gradient {
+            b,
+            volume,
+            min_jacobian: min_j,
+        }
+    }
+
+    /// `B = b / V` (1/m).
+    #[inline]
+    pub fn bmat(&self) -> [[f64; 8]; 3] {
+        let mut o = self.b;
+        let iv = 1.0 / self.volume;
+        for row in o.iter_mut() {
+            for v in row.iter_mut() {
+                *v *= iv;
+            }
+        }
+        o
+    }
+
+    /// Velocity gradient `L[a*3+b] = dv_a/dx_b = v_aI B_bI` (row-major, the
+    /// layout of [`ConstitutiveModel::update`]).
+    #[inline]
+    pub fn velocity_gradient(&self, v: &Nodes) -> [f64; 9] {
+        let iv = 1.0 / self.volume;
+        let mut l = [0.0; 9];
+        for a in 0..3 {
+            for c in 0..3 {
+                let mut s = 0.0;
+                for n in 0..8 {
+                    s += v[n][a] * self.b[c][n];
+                }
+                l[a * 3 + c] = s * iv;
+            }
+        }
+        l
+    }
+
+    /// FB81 hourglass shape vectors `gamma_aI = (h_aI - (h_a . x_j) B_jI) / 8`.
+    #[inline]
+    pub fn gamma(&self, x: &Nodes) -> [[f64; 8]; 4] {
+        let iv = 1.0 / self.volume;
+        let mut g = [[0.0; 8]; 4];
+        for al in 0..4 {
+            let mut hx = [0.0; 3];
+            for n in 0..8 {
+                for i in 0..3 {
+                    hx[i] += HG[al][n] * x[n][i];
+                }
+            }
+            for n in 0..8 {
+                let s = HG[al][n]
+                    - (hx[0] * self.b[0][n] + hx[1] * self.b[1][n] + hx[2] * self.b[2][n]) * iv;
+                g[al][n] = 0.125 * s;
+            }
+        }
+        g
+    }
+
+    /// `B_jJ B_jJ` (1/m^2).
+    #[inline]
+    pub fn bb(&self) -> f64 {
+        let iv2 = 1.0 / (self.volume * self.volume);
+        self.b.iter().flatten().map(|v| v * v).sum::<f64>() * iv2
+    }
+}
+
+/// Area of a (possibly warped) quadrilateral: half the cross product of its diagonals.
+#[inline]
+pub fn quad_area(p: [[f64; 3]; 4]) -> f64 {
+    let d1 = [p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]];
+    let d2 = [p[3][0] - p[1][0], p[3][1] - p[1][1], p[3][2] - p[1][2]];
+    let c = [
+        d1[1] * d2[2] - d1[2] * d2[1],
+        d1[2] * d2[0] - d1[0] * d2[2],
+        d1[0] * d2[1] - d1[1] * d2[0],
+    ];
+    0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()
+}
+
+/// Characteristic length `V / A_max` (largest face area), the length of
+/// the hexahedron's stable step (BLM section 6.3; LS-DYNA's choice).
+#[inline]
+pub fn char_length(x: &Nodes, volume: f64) -> f64 {
+    let amax = FACES
+        .iter()
+        .map(|f| quad_area([x[f[0]], x[f[1]], x[f[2]], x[f[3]]]))
+        .fold(0.0, f64::max);
+    volume / amax
+}
+
+/// Row-sum lumped nodal volumes `int N_I dV` (m^3) of the reference
+/// configuration (2x2x2 Gauss, exact), the lumped mass per unit density,
+/// and the volume. Errors on a non-positive Jacobian.
+pub fn node_volumes(x: &Nodes) -> Result<([f64; 8], f64), String> {
+    let g = 1.0 / 3f64.sqrt();
+    let mut nv = [0.0; 8];
+    let mut vol = 0.0;
+    for gp in XI.iter() {
+        let (n, d) = shape([gp[0] * g, gp[1] * g, gp[2] * g]);
+        let mut j = [[0.0; 3]; 3];
+        for a in 0..8 {
+            for i in 0..3 {
+                for k in 0..3 {
+                    j[i][k] += x[a][i] * d[a][k];
+                }
+            }
+        }
+        let det = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
+            - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
+            + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
+        if det.is_nan() || det <= 0.0 {
+            return Err(format!(
+                "non-positive Jacobian {det:.3e} at a Gauss point"
+            ));
+        }
+        for a in 0..8 {
+            nv[a] += n[a] * det;
+        }
+        vol += det;
+    }
+    Ok((nv, vol))
+}
+
+/// Bulk viscosity of the Abaqus/Explicit form (Abaqus Theory Manual,
+/// "Bulk viscosity"; von Neumann & Richtmyer 1950 for the quadratic term):
+/// `p_bv = b1 rho c l eps_v' - rho (b2 l eps_v')^2 [eps_v' < 0 only]`,
+/// `eps_v' = tr D` (negative in compression; `p_bv` is added to the
+/// pressure, compression positive, so `p_bv = -b1 rho c l tr D + rho (b2
+/// l tr D)^2` for `tr D < 0`). `b1 = b2 = 0` is the reference document's
+/// setting ("all artificial viscosities set to zero").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BulkViscosity {
+    /// Linear coefficient `b1` (Abaqus default 0.06).
+    pub linear: f64,
+    /// Quadratic coefficient `b2` (Abaqus default 1.2).
+    pub quadratic: f64,
+}
+
+impl BulkViscosity {
+    /// Abaqus/Explicit's defaults, `b1 = 0.06`, `b2 = 1.2`.
+    pub const ABAQUS: BulkViscosity = BulkViscosity {
+        linear: 0.06,
+        quadratic: 1.2,
+    };
+    /// None (the reference document's runs).
+    pub const NONE: BulkViscosity = BulkViscosity {
+        linear: 0.0,
+        quadratic: 0.0,
+    };
+}
+
+/// Per-element state of the updated-Lagrangian element.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct UlState {
+    /// Material point state (stress, plastic strain, failure).
+    pub mat: MatState,
+    /// Hourglass generalised stresses `Q[a][i]` (N/m... per unit gamma).
+    pub q_hg: [[f64; 3]; 4],
+    /// Energy the material dissipated (plastic work and elastic energy
+    /// released at failure), J.
+    pub dissipated: f64,
+    /// Work done on the hourglass resistance (J).
+    pub hourglass_work: f64,
+    /// Work done on the bulk viscosity (J), >= 0.
+    pub viscous_work: f64,
+}
+
+/// Fixed data of one element.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct UlElement {
+    /// Node indices.
+    pub nodes: [u32; 8],
+    /// Reference volume `V0` (m^3).
+    pub v0: f64,
+}
+
+/// Result of one element step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UlEval {
+    /// Internal (resisting) nodal forces `f[I][i]` (N).
+    pub f: Nodes,
+    /// Current volume (m^3).
+    pub volume: f64,
+    /// The element's stable step (s).
+    pub dt_crit: f64,
+    /// Smallest Gauss-point Jacobian of the end-of-step geometry.
+    pub min_jacobian: f64,
+}
+
+/// Advance one element over `dt`: `x_mid` the mid-step node coordinates
+/// (`x^n + dt/2 v`), `x_new` the end-of-step ones, `v` the mid-step node
+/// velocities. Updates the state and returns the internal forces at the
+/// end of the step. When the new geometry has inverted (`min_jacobian <=
+/// 0`) the state is left unchanged and the forces are zero: the caller
+/// ends the run (the mesh is too distorted to continue).
+#[inline]
+pub fn element_step<M: ConstitutiveModel>(
+    model: &M,
+    el: &UlElement,
+    kappa_hg: f64,
+    bulk: BulkViscosity,
+    x_mid: &Nodes,
+    x_new: &Nodes,
+    v: &Nodes,
+    dt: f64,
+    st: &mut UlState,
+) -> UlEval {
+    let g_new = Gradient::new(x_new);
+    if g_new.min_jacobian <= 0.0 || g_new.volume <= 0.0 || !g_new.volume.is_finite() {
+        return UlEval {
+            f: [[0.0; 3]; 8],
+            volume: g_new.volume,
+            dt_crit: 0.0,
+            min_jacobian: g_new.min_jacobian,
+        };
+    }
+    let g_mid = Gradient::new(x_mid);
+    let l = g_mid.velocity_gradient(v);
+    let vol = g_new.volume;
+    let rho0 = model.rho0();
+    let rho = rho0 * el.v0 / vol;
+    let diss = model.update(rho, &l, dt, &mut st.mat);
+    st.dissipated += diss * vol;
+    // stress (tension positive): sigma = S - p I, minus the bulk viscosity
+    let k = model.bulk_modulus();
+    let gm = model.shear_modulus();
+    let m_mod = k + 4.0 / 3.0 * gm;
+    let c = (m_mod / rho).sqrt();
+    let lc = char_length(x_new, vol);
+    let trd = l[0] + l[4] + l[8];
+    let mut p_bv = 0.0;
+    if trd < 0.0 {
+        p_bv = -bulk.linear * rho * c * lc * trd + rho * (bulk.quadratic * lc * trd).powi(2);
+    }
+    // viscous work rate = p_bv (-tr D) V >= 0
+    st.viscous_work += p_bv * (-trd) * vol * dt;
+    let s = st.mat.s;
+    let p = st.mat.p + p_bv;
+    let sig = [
+        [s[0] - p, s[3], s[5]],
+        [s[3], s[1] - p, s[4]],
+        [s[5], s[4], s[2] - p],
+    ];
+    let mut f = [[0.0; 3]; 8];
+    for n in 0..8 {
+        for i in 0..3 {
+            f[n][i] = sig[i][0] * g_new.b[0][n] + sig[i][1] * g_new.b[1][n] + sig[i][2] * g_new.b[2][n];
+        }
+    }
+    // FB81 stiffness hourglass, rate form in the current configuration
+    if kappa_hg > 0.0 {
+        let gam = g_new.gamma(x_new);
+        let khg = kappa_hg * m_mod * vol * g_new.bb();
+        for al in 0..4 {
+            for i in 0..3 {
+                let mut qd = 0.0;
+                for n in 0..8 {
+                    qd += v[n][i] * gam[al][n];
+                }
+                let q_old = st.q_hg[al][i];
+                let q_new = q_old + khg * dt * qd;
+                st.q_hg[al][i] = q_new;
+                st.hourglass_work += 0.5 * (q_old + q_new) * qd * dt;
+                for n in 0..8 {
+                    f[n][i] += q_new * gam[al][n];
+                }
+            }
+        }
+    }
+    // stable step with the bulk-viscosity correction (Abaqus manual)
+    let xi = bulk.linear * c - bulk.quadratic * bulk.quadratic * lc * trd.min(0.0);
+    let dt_crit = lc / (xi + (xi * xi + c * c).sqrt());
+    UlEval {
+        f,
+        volume: vol,
+        dt_crit,
+        min_jacobian: g_new.min_jacobian,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use materials::Elastic;
+
+    fn distorted() -> Nodes {
+        let mut x = [[0.0; 3]; 8];
+        for (n, c) in XI.iter().enumerate() {
+            x[n] = [
+                0.5e-3 * c[0] + 0.07e-3 * c[1] * c[2] + 0.03e-3 * c[0] * c[1],
+                0.6e-3 * c[1] + 0.05e-3 * c[0] + 0.04e-3 * c[0] * c[1] * c[2],
+                0.45e-3 * c[2] - 0.06e-3 * c[0] * c[1] + 0.02e-3 * c[1],
+            ];
+        }
+        x
+    }
+
+    /// `b` is the derivative of the volume: compare with central
+    /// differences of `V` (FB81 eq. 16), and `V` with the Gauss volume.
+    #[test]
+    fn b_is_the_volume_derivative() {
+        let x = distorted();
+        let g = Gradient::new(&x);
+        let (_, v_gauss) = node_volumes(&x).unwrap();
+        assert!((g.volume - v_gauss).abs() < 1e-13 * v_gauss);
+        for n in 0..8 {
+            for i in 0..3 {
+                let h = 1e-9;
+                let mut xp = x;
+                let mut xm = x;
+                xp[n][i] += h;
+                xm[n][i] -= h;
+                let d = (Gradient::new(&xp).volume - Gradient::new(&xm).volume) / (2.0 * h);
+                assert!(
+                    (d - g.b[i][n]).abs() < 1e-6 * g.b[i][n].abs().max(1e-7),
+                    "node {n} dir {i}: {d} vs {}",
+                    g.b[i][n]
+                );
+            }
+        }
+    }
+
+    /// Patch test: a homogeneous velocity gradient gives exactly that `L`,
+    /// and the hourglass rates vanish (gamma is orthogonal to linear fields).
+    #[test]
+    fn patch_test_exact_l_and_no_hourglass() {
+        let x = distorted();
+        let a = [[0.3, -1.2, 0.7], [2.1, 0.4, -0.5], [-0.9, 1.6, -0.8]];
+        let v0 = [1.0, -2.0, 0.5];
+        let mut v = [[0.0; 3]; 8];
+        for n in 0..8 {
+            for i in 0..3 {
+                v[n][i] = v0[i] + (0..3).map(|j| a[i][j] * x[n][j]).sum::<f64>();
+            }
+        }
+        let g = Gradient::new(&x);
+        let l = g.velocity_gradient(&v);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((l[i * 3 + j] - a[i][j]).abs() < 1e-10, "L[{i}][{j}] = {}", l[i * 3 + j]);
+            }
+        }
+        let gam = g.gamma(&x);
+        for al in 0..4 {
+            for i in 0..3 {
+                let q: f64 = (0..8).map(|n| v[n][i] * gam[al][n]).sum();
+                assert!(q.abs() < 1e-15, "hourglass rate {al},{i}: {q:e}");
+            }
+        }
+        // and the full element step: no hourglass stress or work
+        let mat = Elastic::new(9.38e9, 0.33, 900.0);
+        let el = UlElement {
+            nodes: [0; 8],
+            v0: g.volume,
+        };
+        let mut st = UlState::default();
+        let dt = 1e-9;
+        let mut xn = x;
+        for n in 0..8 {
+            for i in 0..3 {
+                xn[n][i] += dt * v[n][i];
+            }
+        }
+        let mut xm = x;
+        for n in 0..8 {
+            for i in 0..3 {
+                xm[n][i] += 0.5 * dt * v[n][i];
+            }
+        }
+        let ev = element_step(&mat, &el, 0.1, BulkViscosity::NONE, &xm, &xn, &v, dt, &mut st);
+        let qmax = st.q_hg.iter().flatten().fold(0.0f64, |m, q| m.max(q.abs()));
+        let fmax = ev.f.iter().flatten().fold(0.0f64, |m, q| m.max(q.abs()));
+        assert!(qmax < 1e-9 * fmax, "hourglass stress {qmax:e} vs force {fmax:e}");
+        // the forces of a homogeneous stress sum to zero
+        for i in 0..3 {
+            let s: f64 = (0..8).map(|n| ev.f[n][i]).sum();
+            assert!(s.abs() < 1e-10 * fmax, "net force {s:e}");
+        }
+    }
+
+    /// A rigid rotation at constant angular velocity: with the mid-step
+    /// geometry the velocity gradient is skew, and the Jaumann rate keeps an
+    /// unstressed element unstressed through a large rotation.
+    #[test]
+    fn rigid_rotation_gives_no_stress() {
+        let mat = Elastic::new(9.38e9, 0.33, 900.0);
+        let mut x = distorted();
+        let g0 = Gradient::new(&x);
+        let el = UlElement {
+            nodes: [0; 8],
+            v0: g0.volume,
+        };
+        let mut st = UlState::default();
+        let w: [f64; 3] = [300.0, -500.0, 800.0]; // rad/s
+        let dt = 2e-6;
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        // exact rotation by Rodrigues' formula over each step; velocities
+        // are the chord velocities (x_new - x)/dt, as central differences have
+        let wn = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+        let axis = [w[0] / wn, w[1] / wn, w[2] / wn];
+        let rot = |p: [f64; 3], ang: f64| {
+            let (s, c) = ang.sin_cos();
+            let kxp = cross(axis, p);
+            let kdp = axis[0] * p[0] + axis[1] * p[1] + axis[2] * p[2];
+            [
+                p[0] * c + kxp[0] * s + axis[0] * kdp * (1.0 - c),
+                p[1] * c + kxp[1] * s + axis[1] * kdp * (1.0 - c),
+                p[2] * c + kxp[2] * s + axis[2] * kdp * (1.0 - c),
+            ]
+        };
+        let steps = 1000; // total angle wn * 2 ms = 1.98 rad
+        let mut smax = 0.0f64;
+        for _ in 0..steps {
+            let mut xn = x;
+            let mut xm = x;
+            let mut v = [[0.0; 3]; 8];
+            for n in 0..8 {
+                xn[n] = rot(x[n], wn * dt);
+                for i in 0..3 {
+                    v[n][i] = (xn[n][i] - x[n][i]) / dt;
+                    xm[n][i] = 0.5 * (x[n][i] + xn[n][i]);
+                }
+            }
+            element_step(&mat, &el, 0.1, BulkViscosity::NONE, &xm, &xn, &v, dt, &mut st);
+            smax = smax
+                .max(st.mat.p.abs())
+                .max(st.mat.s.iter().fold(0.0f64, |m, s| m.max(s.abs())));
+            x = xn;
+        }
+        // a 1e-6 strain would be 4e3 Pa of shear stress
+        assert!(smax < 1.0, "stress after a 1.98 rad rigid rotation: {smax:e} Pa");
+    }
+}
