@@ -12,13 +12,20 @@
 //!   element update, `v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}`; the step is
 //!   `safety * min_e dt_e` of the previous step's elements, never above the
 //!   initial one (the contact penalty below is scaled with it).
-//! - Rigid wall `z = 0`, frictionless, node-to-plane penalty: a node below
-//!   the wall receives `F_z = k_I (-z_I)` with `k_I = s m_I / dt0^2` (the
-//!   "soft constraint" penalty stiffness of LS-DYNA, Hallquist, LS-DYNA
-//!   Theory Manual, contact section, `k = SOFSCL m / dt^2`), `s = 0.5`
-//!   by default. The wall reaction is the sum of those forces; its impulse
-//!   is integrated with the same trapezoid as the velocities, so
-//!   `impulse = change of momentum` to round-off.
+//! - Rigid wall `z = 0`, frictionless, node to plane. Default
+//!   ([`WallContact::Kinematic`]): the kinematic constraint of the rigid
+//!   walls of explicit codes (Hallquist, LS-DYNA Theory Manual, "Rigid
+//!   walls": a node that would penetrate is put back on the wall and its
+//!   normal velocity set to the wall's): after the drift, a node with
+//!   `z < 0` gets the impulse `m_I (-z_I / dt)` that puts it on `z = 0`; the
+//!   wall reaction is the sum of those impulses per unit time, so
+//!   `impulse = change of momentum` to round-off, and the kinetic energy of
+//!   the normal approach of an arriving node is lost (recorded as the
+//!   contact loss; it vanishes with the node mass as the mesh is refined).
+//!   Alternative ([`WallContact::Penalty`]): `F_z = k_I (-z_I)` with
+//!   `k_I = s m_I / dt0^2` (the "soft constraint" penalty of LS-DYNA,
+//!   `k = SOFSCL m / dt^2`), elastic, the reaction the sum of the spring
+//!   forces integrated with the velocities' trapezoid.
 //! - The run ends at the end time or when an element inverts (a Gauss-point
 //!   Jacobian `<= 0`), "until distortion ends it"; the end is reported, never
 //!   hidden.
@@ -57,8 +64,18 @@ pub struct UlConfig {
     pub bulk_viscosity: BulkViscosity,
     /// Time-step safety factor on the element stable step, in (0, 1].
     pub dt_safety: f64,
-    /// Wall penalty scale `s` of `k_I = s m_I / dt0^2`, in (0, 1].
-    pub wall_penalty: f64,
+    /// Contact law of the rigid wall.
+    pub wall: WallContact,
+}
+
+/// Contact law of the rigid wall `z = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum WallContact {
+    /// Kinematic constraint (nodes put back on the wall, normal velocity
+    /// zeroed).
+    Kinematic,
+    /// Penalty `k_I = s m_I / dt0^2` with the scale `s` in (0, 1].
+    Penalty(f64),
 }
 
 impl Default for UlConfig {
@@ -67,7 +84,7 @@ impl Default for UlConfig {
             hourglass: 0.1,
             bulk_viscosity: BulkViscosity::ABAQUS,
             dt_safety: 0.6,
-            wall_penalty: 0.5,
+            wall: WallContact::Kinematic,
         }
     }
 }
@@ -88,8 +105,10 @@ impl UlConfig {
         if !(self.dt_safety > 0.0 && self.dt_safety <= 1.0) {
             return bad("dt_safety", self.dt_safety, "0 < safety <= 1");
         }
-        if !(self.wall_penalty > 0.0 && self.wall_penalty <= 1.0) {
-            return bad("wall_penalty", self.wall_penalty, "0 < s <= 1");
+        if let WallContact::Penalty(sc) = self.wall {
+            if !(sc > 0.0 && sc <= 1.0) {
+                return bad("wall penalty scale", sc, "0 < s <= 1");
+            }
         }
         Ok(())
     }
@@ -106,7 +125,8 @@ pub struct Energies {
     pub hourglass: f64,
     /// Bulk-viscosity work.
     pub viscous: f64,
-    /// Energy stored in the wall penalty springs.
+    /// Energy stored in the wall penalty springs, or lost in the kinematic
+    /// constraint.
     pub contact: f64,
     /// Kinetic energy at the start.
     pub initial: f64,
@@ -185,6 +205,8 @@ pub struct UlSolid<M: ConstitutiveModel> {
     xh: Vec<[f64; 3]>,
     xm: Vec<[f64; 3]>,
     k_wall: Vec<f64>,
+    j_wall: Vec<f64>,
+    contact_loss: f64,
     /// Current time (s), steps taken, next step (s), initial step (s).
     pub time: f64,
     pub steps: u64,
@@ -197,6 +219,7 @@ pub struct UlSolid<M: ConstitutiveModel> {
     failed_volume0: f64,
     radius: f64,
     first_failure: Option<FirstFailure>,
+    fail_time: Vec<f64>,
     initial_kinetic: f64,
     ended: Option<(f64, String)>,
 }
@@ -271,7 +294,10 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                 fill[n as usize] += 1;
             }
         }
-        let k_wall = mass.iter().map(|m| cfg.wall_penalty * m / (dt0 * dt0)).collect();
+        let k_wall = match cfg.wall {
+            WallContact::Penalty(sc) => mass.iter().map(|m| sc * m / (dt0 * dt0)).collect(),
+            WallContact::Kinematic => vec![0.0; nn],
+        };
         let total_volume0 = elements.iter().map(|e| e.v0).sum();
         let initial_kinetic = 0.5
             * mass.iter().sum::<f64>()
@@ -293,6 +319,8 @@ impl<M: ConstitutiveModel> UlSolid<M> {
             xh: vec![[0.0; 3]; nn],
             xm: vec![[0.0; 3]; nn],
             k_wall,
+            j_wall: vec![0.0; nn],
+            contact_loss: 0.0,
             time: 0.0,
             steps: 0,
             dt_next: dt0,
@@ -303,6 +331,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
             failed_volume0: 0.0,
             radius,
             first_failure: None,
+            fail_time: vec![f64::NAN; ne],
             initial_kinetic,
             ended: None,
         };
@@ -354,6 +383,45 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                         xhi[c] = xi[c] + dt * vi[c];
                     }
                 });
+        }
+        // kinematic wall: put penetrating nodes back on z = 0
+        let mut j_kin = 0.0;
+        if self.cfg.wall == WallContact::Kinematic {
+            let (v, xh, xm, x, m, jw) = (
+                &mut self.v,
+                &mut self.xh,
+                &mut self.xm,
+                &self.x,
+                &self.mass,
+                &mut self.j_wall,
+            );
+            v.par_iter_mut()
+                .zip(xh.par_iter_mut().zip(xm.par_iter_mut()))
+                .zip(x.par_iter().zip(m.par_iter()))
+                .zip(jw.par_iter_mut())
+                .for_each(|(((vi, (xhi, xmi)), (xi, mi)), ji)| {
+                    if xhi[2] < 0.0 {
+                        let vb = vi[2];
+                        let va = -xi[2].max(0.0) / dt;
+                        vi[2] = va;
+                        xhi[2] = xi[2].max(0.0) + dt * va;
+                        xmi[2] = xi[2].max(0.0) + h * va;
+                        *ji = mi * (va - vb);
+                    } else {
+                        *ji = 0.0;
+                    }
+                });
+            let mut loss = 0.0;
+            for (ji, (vi, mi)) in self.j_wall.iter().zip(self.v.iter().zip(&self.mass)) {
+                if *ji != 0.0 {
+                    j_kin += ji;
+                    // energy taken by the impulse: J (v_before + v_after) / 2
+                    let va = vi[2];
+                    let vb = va - ji / mi;
+                    loss -= ji * 0.5 * (va + vb);
+                }
+            }
+            self.contact_loss += loss;
         }
         // elements
         {
@@ -420,8 +488,13 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                 });
         }
         std::mem::swap(&mut self.x, &mut self.xh);
-        self.wall_force = f_new;
-        self.wall_impulse += h * (f_old + f_new);
+        if self.cfg.wall == WallContact::Kinematic {
+            self.wall_force = j_kin / dt;
+            self.wall_impulse += j_kin;
+        } else {
+            self.wall_force = f_new;
+            self.wall_impulse += h * (f_old + f_new);
+        }
         self.time += dt;
         self.steps += 1;
         if !f_new.is_finite() {
@@ -440,9 +513,10 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         self.dt_next = self.cfg.dt_safety * dtc;
         // failure bookkeeping (sequential: reproducible sums)
         let mut any_new = false;
-        for (o, el) in self.eout.iter().zip(&self.elements) {
+        for ((o, el), tf) in self.eout.iter().zip(&self.elements).zip(&mut self.fail_time) {
             if o.newly_failed {
                 self.failed_volume0 += el.v0;
+                *tf = self.time;
                 any_new = true;
             }
         }
@@ -523,6 +597,11 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         self.failed_volume0 / self.total_volume0
     }
 
+    /// Time at which each element failed (s), NaN if it has not.
+    pub fn failure_times(&self) -> &[f64] {
+        &self.fail_time
+    }
+
     /// The first failure, if any element has failed.
     pub fn first_failure(&self) -> Option<&FirstFailure> {
         self.first_failure.as_ref()
@@ -563,6 +642,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
             e.hourglass += st.hourglass_work;
             e.viscous += st.viscous_work;
         }
+        e.contact = self.contact_loss;
         for (x, k) in self.x.iter().zip(&self.k_wall) {
             if x[2] < 0.0 {
                 e.contact += 0.5 * k * x[2] * x[2];
@@ -632,6 +712,17 @@ pub struct ImpactRun {
     pub dt0: f64,
     pub mass: f64,
     pub wall_impulse: f64,
+    /// Per element: initial centroid relative to the stone's centre (m),
+    /// reference volume (m^3) and failure time (s, `None` if intact).
+    pub element_map: Vec<ElementRecord>,
+}
+
+/// One element of [`ImpactRun::element_map`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ElementRecord {
+    pub centroid0: [f64; 3],
+    pub volume0: f64,
+    pub failed_at: Option<f64>,
 }
 
 /// Run the stone of `cfg` with `model` onto the wall: the ball's lowest
@@ -683,7 +774,26 @@ pub fn run_impact<M: ConstitutiveModel>(cfg: &ImpactConfig, model: M) -> Result<
             momentum_z: s.momentum()[2],
         });
     }
+    let element_map = (0..mesh.elements.len())
+        .map(|e| {
+            let x = mesh.element_nodes(e);
+            let mut c = [0.0; 3];
+            for p in &x {
+                for k in 0..3 {
+                    c[k] += 0.125 * p[k];
+                }
+            }
+            c[2] -= r;
+            let tf = s.failure_times()[e];
+            ElementRecord {
+                centroid0: c,
+                volume0: s.elements[e].v0,
+                failed_at: if tf.is_nan() { None } else { Some(tf) },
+            }
+        })
+        .collect();
     Ok(ImpactRun {
+        element_map,
         config: cfg.clone(),
         samples,
         first_failure: s.first_failure().cloned(),
