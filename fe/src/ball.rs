@@ -34,6 +34,42 @@ impl HexMesh {
         x
     }
 
+    /// The mesh of the elements whose centroid satisfies `keep`, nodes
+    /// renumbered in their old order (e.g. a quarter ball with symmetry
+    /// planes).
+    pub fn retain(&self, keep: impl Fn([f64; 3]) -> bool) -> HexMesh {
+        let mut map = vec![u32::MAX; self.nodes.len()];
+        let mut used = vec![false; self.nodes.len()];
+        let mut kept = Vec::new();
+        for (e, conn) in self.elements.iter().enumerate() {
+            let x = self.element_nodes(e);
+            let mut c = [0.0; 3];
+            for p in &x {
+                for k in 0..3 {
+                    c[k] += 0.125 * p[k];
+                }
+            }
+            if keep(c) {
+                for &n in conn {
+                    used[n as usize] = true;
+                }
+                kept.push(*conn);
+            }
+        }
+        let mut nodes = Vec::new();
+        for (i, u) in used.iter().enumerate() {
+            if *u {
+                map[i] = nodes.len() as u32;
+                nodes.push(self.nodes[i]);
+            }
+        }
+        let elements = kept
+            .into_iter()
+            .map(|c| c.map(|n| map[n as usize]))
+            .collect();
+        HexMesh { nodes, elements }
+    }
+
     /// Total volume (m^3).
     pub fn volume(&self) -> f64 {
         (0..self.elements.len())

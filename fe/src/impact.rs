@@ -193,6 +193,7 @@ pub struct UlSolid<M: ConstitutiveModel> {
     pub x: Vec<[f64; 3]>,
     pub v: Vec<[f64; 3]>,
     a: Vec<[f64; 3]>,
+    free: Vec<[f64; 3]>,
     /// Lumped nodal masses (kg).
     pub mass: Vec<f64>,
     /// Elements and their states.
@@ -309,6 +310,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
             x: mesh.nodes.clone(),
             v: vec![velocity; nn],
             a: vec![[0.0; 3]; nn],
+            free: vec![[1.0; 3]; nn],
             mass,
             states: vec![UlState::default(); ne],
             elements,
@@ -338,6 +340,36 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         // initial accelerations: unstressed, only the wall can act
         s.wall_force = Self::wall_forces(&s.x, &s.k_wall, &s.mass, &mut s.a);
         Ok(s)
+    }
+
+    /// Fix the velocity component `dir` (0, 1, 2) of `node` at zero (a
+    /// symmetry plane or a support). Out-of-range arguments are an error.
+    pub fn fix(&mut self, node: usize, dir: usize) -> Result<(), FeError> {
+        if node >= self.x.len() || dir > 2 {
+            return Err(FeError::Parameter {
+                field: "fix(node, dir)",
+                value: if dir > 2 { dir as f64 } else { node as f64 },
+                allowed: "a node of the mesh and a direction 0, 1 or 2",
+            });
+        }
+        if self.steps > 0 {
+            return Err(FeError::Parameter {
+                field: "fix(node, dir)",
+                value: self.time,
+                allowed: "constraints are set before the first step",
+            });
+        }
+        self.free[node][dir] = 0.0;
+        self.v[node][dir] = 0.0;
+        self.a[node][dir] = 0.0;
+        self.initial_kinetic = 0.5
+            * self
+                .v
+                .iter()
+                .zip(&self.mass)
+                .map(|(v, m)| m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+                .sum::<f64>();
+        Ok(())
     }
 
     /// The material model.
@@ -411,14 +443,23 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                         *ji = 0.0;
                     }
                 });
+            // Energy the constraint takes, consistent with the full-step
+            // kinetic energy of kick-drift-kick: with v^n the start-of-step
+            // velocity, the impulse J changes KE + stored work by
+            // J (v^n + J / 2m) (zero for a node resting on the wall, m v^2/2
+            // lost for a node arriving at v).
             let mut loss = 0.0;
-            for (ji, (vi, mi)) in self.j_wall.iter().zip(self.v.iter().zip(&self.mass)) {
+            for ((ji, vi), (mi, ai)) in self
+                .j_wall
+                .iter()
+                .zip(self.v.iter())
+                .zip(self.mass.iter().zip(self.a.iter()))
+            {
                 if *ji != 0.0 {
                     j_kin += ji;
-                    // energy taken by the impulse: J (v_before + v_after) / 2
-                    let va = vi[2];
-                    let vb = va - ji / mi;
-                    loss -= ji * 0.5 * (va + vb);
+                    let vb = vi[2] - ji / mi;
+                    let vn = vb - h * ai[2];
+                    loss -= ji * (vn + 0.5 * ji / mi);
                 }
             }
             self.contact_loss += loss;
@@ -467,7 +508,13 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         let f_old = self.wall_force;
         let f_new = Self::wall_forces(&self.xh, &self.k_wall, &self.mass, &mut self.a);
         {
-            let (off, refs, fb, m) = (&self.node_off, &self.node_ref, &self.fbuf, &self.mass);
+            let (off, refs, fb, m, fr) = (
+                &self.node_off,
+                &self.node_ref,
+                &self.fbuf,
+                &self.mass,
+                &self.free,
+            );
             self.a
                 .par_iter_mut()
                 .zip(self.v.par_iter_mut())
@@ -482,7 +529,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                     }
                     let im = 1.0 / m[n];
                     for c in 0..3 {
-                        ai[c] -= f[c] * im;
+                        ai[c] = (ai[c] - f[c] * im) * fr[n][c];
                         vi[c] += h * ai[c];
                     }
                 });
