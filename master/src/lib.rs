@@ -4,7 +4,9 @@
 //! (`sensor.fmu`, FE) are FMI co-simulation units; this crate loads them
 //! through the FMI C API, couples them, and writes the force history.
 //! Nothing here links the unit crates: they are reached only through FMU
-//! archives and their shared libraries.
+//! archives and their shared libraries. The one exception is
+//! `hail solid-fe` ([`solid_fe`]), which runs the explicit-FE hailstone of
+//! the `fe` crate in process on the rigid wall (no co-simulation).
 //!
 //! # What flows where
 //!
@@ -55,6 +57,9 @@
 //!   (`DIR/checkpoint/`: unit states, observers, resolved scenario).
 //! - [`interrupt`]: Ctrl-C / SIGTERM stop at the next step (exit 130).
 //! - [`memory`]: refuse scenarios that cannot fit in memory (exit 2).
+//! - [`solid_fe`]: `hail solid-fe` (the hailstone in explicit FE on the
+//!   rigid wall: `forces.csv`, `failure.csv`, `failure_map.csv`,
+//!   `summary.json` with where failure starts).
 //! - [`study`]: `hail study` (one-at-a-time parametric study,
 //!   `sensitivity.csv`, `tornado.png`).
 pub mod checkpoint;
@@ -71,6 +76,7 @@ pub mod pressure;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod solid_fe;
 pub mod ssp;
 pub mod study;
 pub mod sweep;

@@ -122,6 +122,34 @@ enum Cmd {
         #[arg(long, value_enum, default_value = "2")]
         fmi: Fmi,
     },
+    /// The scenario's hailstone in explicit FE (hexahedra, the same ice model)
+    /// on the rigid wall: DIR/forces.csv, DIR/failure.csv, DIR/energy.csv,
+    /// DIR/failure_map.csv, DIR/summary.json (first failure: time, r/R, polar angle).
+    SolidFe {
+        /// Scenario file (its projectile and [ice] sections are used).
+        scenario: PathBuf,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// Override a scenario field, like `hail run --set`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Core divisions of the cube-sphere mesh (even; about 4 n^3 elements).
+        #[arg(long, default_value_t = 16)]
+        divisions: usize,
+        /// End time (s).
+        #[arg(long, default_value_t = 5e-5)]
+        end_time: f64,
+        /// Output interval (s).
+        #[arg(long, default_value_t = 1e-6)]
+        dt_out: f64,
+        /// FB hourglass stiffness coefficient.
+        #[arg(long, default_value_t = 0.1)]
+        hourglass: f64,
+        /// Bulk viscosity b1,b2 (Abaqus form; 0,0 = none, the reference's setting).
+        #[arg(long, value_name = "B1,B2", default_value = "0.06,1.2")]
+        bulk_viscosity: String,
+    },
     /// Write DIR/report.md (and with --html DIR/report.html) for a run directory.
     Report {
         /// Run directory (the --out of `hail run`).
@@ -327,6 +355,68 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 eprintln!("note: {n}");
             }
             Ok(u8::from(r.failed > 0))
+        }
+        Cmd::SolidFe {
+            scenario,
+            out,
+            set,
+            divisions,
+            end_time,
+            dt_out,
+            hourglass,
+            bulk_viscosity,
+        } => {
+            let sc = Scenario::load(&scenario, &overrides(&set)?)?;
+            let bv: Vec<f64> = bulk_viscosity
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .ok()
+                .filter(|v: &Vec<f64>| v.len() == 2)
+                .ok_or_else(|| hail::Error::Scenario {
+                    origin: "--bulk-viscosity".into(),
+                    field: bulk_viscosity.clone(),
+                    message: "expected two numbers B1,B2, e.g. 0.06,1.2".into(),
+                })?;
+            let opt = hail::solid_fe::SolidFeOptions {
+                divisions,
+                end_time_s: end_time,
+                dt_out_s: dt_out,
+                hourglass,
+                bulk_viscosity: (bv[0], bv[1]),
+            };
+            let s = hail::solid_fe::run_solid_fe(&sc, &opt, &out)
+                .with_context(|| format!("hail solid-fe {}", scenario.display()))?;
+            let ff = s
+                .first_failure
+                .as_ref()
+                .map(|f| {
+                    format!(
+                        "first failure at {:.2} us ({} elements, r/R {:.2}, polar {:.0} deg)",
+                        f.time_s * 1e6,
+                        f.elements,
+                        f.r_over_radius[0],
+                        f.polar_deg[0]
+                    )
+                })
+                .unwrap_or_else(|| "no failure".into());
+            eprintln!(
+                "{}: t = {:.1} us{}; {} elements, {} steps, {:.1} s; peak force (10 us) {}; impulse {:.4} m v; failed {:.3}; {ff}",
+                s.status,
+                s.time_reached_s * 1e6,
+                s.ended_early.as_ref().map(|e| format!(" ({e})")).unwrap_or_default(),
+                s.elements,
+                s.steps,
+                s.wall_time_s,
+                s.peak_force_10us_N
+                    .zip(s.time_of_peak_10us_s)
+                    .map(|(p, t)| format!("{:.3} kN at {:.1} us", p * 1e-3, t * 1e6))
+                    .unwrap_or_else(|| "n/a".into()),
+                s.impulse_ratio,
+                s.failed_volume_fraction
+            );
+            eprintln!("outputs in {}", out.display());
+            Ok(0)
         }
         Cmd::Report { dir, html } => {
             let r = hail::report::write_report(&dir, html)?;

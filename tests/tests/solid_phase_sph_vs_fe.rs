@@ -1,0 +1,91 @@
+//! The solid phase of the reference impact (50 mm, 70 m/s, rigid wall,
+//! Tippmann ice of models/ice/tippmann.toml), solved twice: by the SPH
+//! hailstone (projectile-fmu) and by the explicit-FE hailstone (the `fe`
+//! crate: updated-Lagrangian hexahedra on a cube-sphere mesh, the same
+//! `materials::Tippmann` code). Issue 14, item 2: at 10, 20, 30 and 40 us
+//! the failed volume fraction must agree within 0.05 (absolute) and the
+//! mean contact force over the preceding 10 us within 10 %.
+//!
+//! Both start with the stone touching the wall at t = 0 (SPH gap 0: the
+//! lowest particle's contact skin on the wall; FE: the lowest node on it).
+//! The SPH failed volume fraction is the failed particle count over the
+//! particle count (equal-mass particles); the FE one is the failed share of
+//! the reference volume.
+
+use fe::impact::{run_impact, ImpactConfig};
+use materials::{IceModel, Tippmann};
+use projectile_fmu::{SimConfig, Simulation};
+
+const TIMES_US: [usize; 4] = [10, 20, 30, 40];
+
+/// `(failed fraction, 10 us mean force)` at 10, 20, 30, 40 us of the SPH.
+fn sph(spacing: f64) -> (Vec<(f64, f64)>, usize) {
+    let cfg = SimConfig {
+        spacing,
+        gap: 0.0,
+        ..SimConfig::default()
+    };
+    let mut sim = Simulation::new(cfg).unwrap();
+    let n = sim.particles.len();
+    let mut out = Vec::new();
+    let h = 1e-6;
+    let mut f = Vec::new();
+    for k in 1..=40 {
+        sim.begin_window(None);
+        sim.advance_to(k as f64 * h).unwrap();
+        f.push(sim.window_mean_force()[2]);
+        if TIMES_US.contains(&k) {
+            let mean = f[k - 10..k].iter().sum::<f64>() / 10.0;
+            out.push((sim.diagnostics().failed as f64 / n as f64, mean));
+        }
+    }
+    (out, n)
+}
+
+/// The same quantities of the FE solution with `n` core divisions.
+fn fe(n: usize) -> (Vec<(f64, f64)>, usize) {
+    let cfg = ImpactConfig {
+        divisions: n,
+        t_end: 4e-5,
+        dt_out: 1e-6,
+        ..ImpactConfig::default()
+    };
+    let run = run_impact(&cfg, Tippmann::new(&IceModel::default())).unwrap();
+    assert!(run.ended_early.is_none(), "FE ended early: {:?}", run.ended_early);
+    let out = TIMES_US
+        .iter()
+        .map(|&k| {
+            let s = &run.samples[k - 1];
+            let mean = run.samples[k - 10..k].iter().map(|s| s.force).sum::<f64>() / 10.0;
+            (s.failed_fraction, mean)
+        })
+        .collect();
+    (out, run.elements)
+}
+
+#[test]
+fn sph_and_fe_agree_on_the_solid_phase() {
+    let spacing = 2.78e-3;
+    let (s, np) = sph(spacing);
+    let (f, ne) = fe(12);
+    println!("solid phase, SPH dx = {:.2} mm ({np} particles) vs FE n = 12 ({ne} hexahedra):", spacing * 1e3);
+    let mut bad = Vec::new();
+    for (i, &t) in TIMES_US.iter().enumerate() {
+        let (fs, ms) = s[i];
+        let (ff, mf) = f[i];
+        println!(
+            "  {t} us: failed {fs:.3} (SPH) vs {ff:.3} (FE), diff {:+.3}; 10 us mean force {:.2} vs {:.2} kN ({:+.1}%)",
+            fs - ff,
+            ms / 1e3,
+            mf / 1e3,
+            100.0 * (ms / mf - 1.0)
+        );
+        if (fs - ff).abs() > 0.05 {
+            bad.push(format!("{t} us: failed fraction {fs:.3} vs {ff:.3}"));
+        }
+        if (ms / mf - 1.0).abs() > 0.10 {
+            bad.push(format!("{t} us: 10 us force {:.2} vs {:.2} kN", ms / 1e3, mf / 1e3));
+        }
+    }
+    assert!(bad.is_empty(), "SPH and FE disagree: {}", bad.join("; "));
+}
