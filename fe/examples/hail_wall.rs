@@ -64,13 +64,20 @@ fn main() {
     }
     // failure time by region of the initial stone: polar-angle bins x radius bins
     if let Ok(path) = std::env::var("FAILMAP") {
-        let mut out = String::from("r0_over_R,polar0_deg,failed_at_us\n");
+        let mut out = String::from("r0_over_R,polar0_deg,failed_at_us,p_low_MPa,p_high_MPa\n");
         let rr = 0.5 * cfg.diameter;
         for e in &r.element_map {
             let c = e.centroid0;
             let d = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
             let th = if d > 0.0 { (-c[2] / d).acos().to_degrees() } else { 0.0 };
-            out += &format!("{:.4},{:.2},{}\n", d / rr, th, e.failed_at.map(|t| format!("{:.3}", t * 1e6)).unwrap_or_default());
+            out += &format!(
+                "{:.4},{:.2},{},{:.4},{:.3}\n",
+                d / rr,
+                th,
+                e.failed_at.map(|t| format!("{:.3}", t * 1e6)).unwrap_or_default(),
+                e.p_low / 1e6,
+                e.p_high / 1e6
+            );
         }
         std::fs::write(path, out).unwrap();
     }

@@ -12,99 +12,76 @@
 //! elements, not on a cube-sphere corner. Elements: `n^3 + 6 n^2 m`
 //! (about `4 n^3`); surface element size about `(pi/2) R / n`.
 
+use crate::error::{FeError, Result};
+use crate::mesh::Mesh;
 use crate::ul::{node_volumes, Nodes};
 use std::collections::HashMap;
 
-/// Node coordinates and 8-node connectivity of a mesh.
-#[derive(Debug, Clone, PartialEq)]
-pub struct HexMesh {
-    /// Node coordinates (m).
-    pub nodes: Vec<[f64; 3]>,
-    /// Elements, nodes numbered as [`crate::ul::XI`] (positive Jacobian).
-    pub elements: Vec<[u32; 8]>,
+/// Coordinates of element `e`'s nodes.
+pub fn element_nodes(mesh: &Mesh, e: usize) -> Nodes {
+    let mut x = [[0.0; 3]; 8];
+    for (k, &n) in mesh.elements[e].iter().enumerate() {
+        x[k] = mesh.nodes[n as usize];
+    }
+    x
 }
 
-impl HexMesh {
-    /// Coordinates of element `e`'s nodes.
-    pub fn element_nodes(&self, e: usize) -> Nodes {
-        let mut x = [[0.0; 3]; 8];
-        for (k, &n) in self.elements[e].iter().enumerate() {
-            x[k] = self.nodes[n as usize];
-        }
-        x
-    }
-
-    /// The mesh of the elements whose centroid satisfies `keep`, nodes
-    /// renumbered in their old order (e.g. a quarter ball with symmetry
-    /// planes).
-    pub fn retain(&self, keep: impl Fn([f64; 3]) -> bool) -> HexMesh {
-        let mut map = vec![u32::MAX; self.nodes.len()];
-        let mut used = vec![false; self.nodes.len()];
-        let mut kept = Vec::new();
-        for (e, conn) in self.elements.iter().enumerate() {
-            let x = self.element_nodes(e);
-            let mut c = [0.0; 3];
-            for p in &x {
-                for k in 0..3 {
-                    c[k] += 0.125 * p[k];
-                }
-            }
-            if keep(c) {
-                for &n in conn {
-                    used[n as usize] = true;
-                }
-                kept.push(*conn);
-            }
-        }
-        let mut nodes = Vec::new();
-        for (i, u) in used.iter().enumerate() {
-            if *u {
-                map[i] = nodes.len() as u32;
-                nodes.push(self.nodes[i]);
-            }
-        }
-        let elements = kept
-            .into_iter()
-            .map(|c| c.map(|n| map[n as usize]))
-            .collect();
-        HexMesh { nodes, elements }
-    }
-
-    /// Total volume (m^3).
-    pub fn volume(&self) -> f64 {
-        (0..self.elements.len())
-            .map(|e| node_volumes(&self.element_nodes(e)).map(|r| r.1).unwrap_or(0.0))
-            .sum()
-    }
+/// Total volume of a mesh (m^3; inverted elements count 0).
+pub fn volume(mesh: &Mesh) -> f64 {
+    (0..mesh.elements.len())
+        .map(|e| node_volumes(&element_nodes(mesh, e)).map(|r| r.1).unwrap_or(0.0))
+        .sum()
 }
 
-/// Errors of the mesh generator.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum MeshError {
-    #[error("ball: {field} = {value} is not allowed: {allowed}")]
-    Parameter {
-        field: &'static str,
-        value: f64,
-        allowed: &'static str,
-    },
+/// The mesh of the elements whose centroid satisfies `keep`, nodes
+/// renumbered in their old order, one geometry class per element (e.g. a
+/// quarter ball with symmetry planes).
+pub fn retain(mesh: &Mesh, keep: impl Fn([f64; 3]) -> bool) -> Mesh {
+    let mut map = vec![u32::MAX; mesh.nodes.len()];
+    let mut used = vec![false; mesh.nodes.len()];
+    let mut kept = Vec::new();
+    for (e, conn) in mesh.elements.iter().enumerate() {
+        let x = element_nodes(mesh, e);
+        let mut c = [0.0; 3];
+        for p in &x {
+            for k in 0..3 {
+                c[k] += 0.125 * p[k];
+            }
+        }
+        if keep(c) {
+            for &n in conn {
+                used[n as usize] = true;
+            }
+            kept.push(*conn);
+        }
+    }
+    let mut nodes = Vec::new();
+    for (i, u) in used.iter().enumerate() {
+        if *u {
+            map[i] = nodes.len() as u32;
+            nodes.push(mesh.nodes[i]);
+        }
+    }
+    let elements: Vec<[u32; 8]> = kept
+        .into_iter()
+        .map(|c| c.map(|n| map[n as usize]))
+        .collect();
+    Mesh {
+        nodes,
+        class: (0..elements.len() as u32).collect(),
+        elements,
+        layers: None,
+    }
 }
 
 /// The cube-sphere ball of `diameter` (m) centred at `centre`, with `n`
 /// core elements per edge (`2 <= n <= 200`, even, so the poles are nodes).
-pub fn ball(diameter: f64, n: usize, centre: [f64; 3]) -> Result<HexMesh, MeshError> {
+pub fn ball(diameter: f64, n: usize, centre: [f64; 3]) -> Result<Mesh> {
     if !(diameter.is_finite() && diameter > 0.0) {
-        return Err(MeshError::Parameter {
-            field: "diameter",
-            value: diameter,
-            allowed: "a finite length > 0",
-        });
+        return Err(FeError::range("ball diameter", diameter, "a finite length > 0"));
     }
     if !(2..=200).contains(&n) || n % 2 != 0 {
-        return Err(MeshError::Parameter {
-            field: "divisions",
-            value: n as f64,
-            allowed: "an even integer from 2 to 200",
-        });
+        return Err(FeError::range("ball divisions", n, "an even integer from 2 to 200"));
     }
     let r = 0.5 * diameter;
     let core = 0.5; // core half-width / R
@@ -202,7 +179,12 @@ pub fn ball(diameter: f64, n: usize, centre: [f64; 3]) -> Result<HexMesh, MeshEr
             }
         }
     }
-    Ok(HexMesh { nodes, elements })
+    Ok(Mesh {
+        nodes,
+        class: (0..elements.len() as u32).collect(),
+        elements,
+        layers: None,
+    })
 }
 
 #[cfg(test)]
@@ -219,9 +201,9 @@ mod tests {
             assert_eq!(m.elements.len(), n * n * n + 6 * n * n * n.div_ceil(2));
             // every element has a positive Jacobian
             for e in 0..m.elements.len() {
-                node_volumes(&m.element_nodes(e)).unwrap();
+                node_volumes(&element_nodes(&m, e)).unwrap();
             }
-            let err = (exact - m.volume()) / exact;
+            let err = (exact - volume(&m)) / exact;
             errs.push(err);
             // no node outside the sphere, the poles are nodes
             let rmax = m

@@ -30,30 +30,13 @@
 //!   Jacobian `<= 0`), "until distortion ends it"; the end is reported, never
 //!   hidden.
 
-use crate::ball::{ball, HexMesh, MeshError};
+use crate::ball::{ball, element_nodes};
+use crate::error::{FeError, Result};
+use crate::mesh::Mesh;
 use crate::ul::{element_step, node_volumes, BulkViscosity, Nodes, UlElement, UlState};
 use materials::ConstitutiveModel;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// Errors of the explicit solid.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum FeError {
-    #[error("{field} = {value} is not allowed: {allowed}")]
-    Parameter {
-        field: &'static str,
-        value: f64,
-        allowed: &'static str,
-    },
-    #[error(transparent)]
-    Mesh(#[from] MeshError),
-    #[error("element {element} of the mesh: {message}")]
-    Element { element: usize, message: String },
-    #[error("unstable at t = {time:.4e} s: {quantity} is not finite")]
-    Unstable { time: f64, quantity: &'static str },
-    #[error("the solid ended at t = {time:.4e} s ({reason}); it cannot be advanced further")]
-    Ended { time: f64, reason: String },
-}
 
 /// Numerical settings of the updated-Lagrangian solid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -90,8 +73,8 @@ impl Default for UlConfig {
 }
 
 impl UlConfig {
-    fn validate(&self) -> Result<(), FeError> {
-        let bad = |field, value, allowed| Err(FeError::Parameter { field, value, allowed });
+    fn validate(&self) -> Result<()> {
+        let bad = |field: &str, value: f64, allowed: &str| Err(FeError::range(field, value, allowed));
         if !(self.hourglass.is_finite() && self.hourglass >= 0.0 && self.hourglass <= 1.0) {
             return bad("hourglass", self.hourglass, "0 <= kappa <= 1");
         }
@@ -229,20 +212,16 @@ impl<M: ConstitutiveModel> UlSolid<M> {
     /// The solid of `mesh`, every node moving at `velocity`, unstressed.
     /// `radius` scales the reported failure radius (`r / radius`).
     pub fn new(
-        mesh: &HexMesh,
+        mesh: &Mesh,
         model: M,
         cfg: UlConfig,
         velocity: [f64; 3],
         radius: f64,
-    ) -> Result<Self, FeError> {
+    ) -> Result<Self> {
         cfg.validate()?;
         for (c, field) in velocity.iter().zip(["velocity.x", "velocity.y", "velocity.z"]) {
             if !c.is_finite() {
-                return Err(FeError::Parameter {
-                    field,
-                    value: *c,
-                    allowed: "a finite velocity",
-                });
+                return Err(FeError::range(field, c, "a finite velocity"));
             }
         }
         let nn = mesh.nodes.len();
@@ -253,14 +232,11 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         let mut dt0 = f64::INFINITY;
         for (e, conn) in mesh.elements.iter().enumerate() {
             if conn.iter().any(|&n| n as usize >= nn) {
-                return Err(FeError::Element {
-                    element: e,
-                    message: "node index out of range".into(),
-                });
+                return Err(FeError::Mesh(format!("element {e}: node index out of range")));
             }
-            let xe = mesh.element_nodes(e);
+            let xe = element_nodes(mesh, e);
             let (nv, vol) =
-                node_volumes(&xe).map_err(|message| FeError::Element { element: e, message })?;
+                node_volumes(&xe).map_err(|m| FeError::Mesh(format!("element {e}: {m}")))?;
             for k in 0..8 {
                 mass[conn[k] as usize] += rho0 * nv[k];
             }
@@ -271,10 +247,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
             dt0 = dt0.min(crate::ul::char_length(&xe, vol) / c0);
         }
         if let Some(n) = mass.iter().position(|&m| m <= 0.0) {
-            return Err(FeError::Element {
-                element: 0,
-                message: format!("node {n} belongs to no element"),
-            });
+            return Err(FeError::Mesh(format!("node {n} belongs to no element")));
         }
         dt0 *= cfg.dt_safety;
         // node -> (element, local) in element order: a fixed-order gather
@@ -344,20 +317,18 @@ impl<M: ConstitutiveModel> UlSolid<M> {
 
     /// Fix the velocity component `dir` (0, 1, 2) of `node` at zero (a
     /// symmetry plane or a support). Out-of-range arguments are an error.
-    pub fn fix(&mut self, node: usize, dir: usize) -> Result<(), FeError> {
+    pub fn fix(&mut self, node: usize, dir: usize) -> Result<()> {
         if node >= self.x.len() || dir > 2 {
-            return Err(FeError::Parameter {
-                field: "fix(node, dir)",
-                value: if dir > 2 { dir as f64 } else { node as f64 },
-                allowed: "a node of the mesh and a direction 0, 1 or 2",
-            });
+            return Err(FeError::range(
+                "fix(node, dir)",
+                format!("({node}, {dir})"),
+                "a node of the mesh and a direction 0, 1 or 2",
+            ));
         }
         if self.steps > 0 {
-            return Err(FeError::Parameter {
-                field: "fix(node, dir)",
-                value: self.time,
-                allowed: "constraints are set before the first step",
-            });
+            return Err(FeError::Input(
+                "fix(node, dir): constraints are set before the first step".into(),
+            ));
         }
         self.free[node][dir] = 0.0;
         self.v[node][dir] = 0.0;
@@ -391,12 +362,11 @@ impl<M: ConstitutiveModel> UlSolid<M> {
 
     /// One step of at most `dt_max`. Returns `Some(element)` when an element
     /// inverted (the step is not taken and the solid ends).
-    pub fn step(&mut self, dt_max: f64) -> Result<Option<usize>, FeError> {
+    pub fn step(&mut self, dt_max: f64) -> Result<Option<usize>> {
         if let Some((time, reason)) = &self.ended {
-            return Err(FeError::Ended {
-                time: *time,
-                reason: reason.clone(),
-            });
+            return Err(FeError::Input(format!(
+                "the solid ended at t = {time:.4e} s ({reason}); it cannot be advanced further"
+            )));
         }
         let dt = self.dt_next.min(self.dt0).min(dt_max);
         let h = 0.5 * dt;
@@ -547,14 +517,14 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         if !f_new.is_finite() {
             return Err(FeError::Unstable {
                 time: self.time,
-                quantity: "the wall force",
+                message: "the wall force is not finite".into(),
             });
         }
         let dtc = self.eout.iter().fold(f64::INFINITY, |m, o| m.min(o.dt));
         if !(dtc.is_finite() && dtc > 0.0) {
             return Err(FeError::Unstable {
                 time: self.time,
-                quantity: "the element stable step",
+                message: "the element stable step is not finite".into(),
             });
         }
         self.dt_next = self.cfg.dt_safety * dtc;
@@ -585,7 +555,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
     }
 
     /// Advance to `t_end` (steps shortened to land on it).
-    pub fn advance_to(&mut self, t_end: f64) -> Result<Advance, FeError> {
+    pub fn advance_to(&mut self, t_end: f64) -> Result<Advance> {
         while self.time < t_end * (1.0 - 1e-14) {
             if let Some(e) = self.step(t_end - self.time)? {
                 return Ok(Advance::Distorted {
@@ -770,31 +740,24 @@ pub struct ElementRecord {
     pub centroid0: [f64; 3],
     pub volume0: f64,
     pub failed_at: Option<f64>,
+    /// Most tensile and most compressive pressure of the element's density
+    /// over the run (Pa, compression positive; `K ln(rho / rho0)`, before
+    /// any failure cut-off).
+    pub p_low: f64,
+    pub p_high: f64,
 }
 
 /// Run the stone of `cfg` with `model` onto the wall: the ball's lowest
 /// node starts on `z = 0`, so contact begins at `t = 0`.
-pub fn run_impact<M: ConstitutiveModel>(cfg: &ImpactConfig, model: M) -> Result<ImpactRun, FeError> {
+pub fn run_impact<M: ConstitutiveModel>(cfg: &ImpactConfig, model: M) -> Result<ImpactRun> {
     if !(cfg.velocity.is_finite() && cfg.velocity >= 0.0) {
-        return Err(FeError::Parameter {
-            field: "velocity",
-            value: cfg.velocity,
-            allowed: "a finite speed >= 0",
-        });
+        return Err(FeError::range("velocity", cfg.velocity, "a finite speed >= 0"));
     }
     if !(cfg.t_end.is_finite() && cfg.t_end > 0.0) {
-        return Err(FeError::Parameter {
-            field: "t_end",
-            value: cfg.t_end,
-            allowed: "a finite time > 0",
-        });
+        return Err(FeError::range("t_end", cfg.t_end, "a finite time > 0"));
     }
     if !(cfg.dt_out.is_finite() && cfg.dt_out > 0.0 && cfg.dt_out <= cfg.t_end) {
-        return Err(FeError::Parameter {
-            field: "dt_out",
-            value: cfg.dt_out,
-            allowed: "0 < dt_out <= t_end",
-        });
+        return Err(FeError::range("dt_out", cfg.dt_out, "0 < dt_out <= t_end"));
     }
     let r = 0.5 * cfg.diameter;
     let mesh = ball(cfg.diameter, cfg.divisions, [0.0, 0.0, r])?;
@@ -823,7 +786,7 @@ pub fn run_impact<M: ConstitutiveModel>(cfg: &ImpactConfig, model: M) -> Result<
     }
     let element_map = (0..mesh.elements.len())
         .map(|e| {
-            let x = mesh.element_nodes(e);
+            let x = element_nodes(&mesh, e);
             let mut c = [0.0; 3];
             for p in &x {
                 for k in 0..3 {
@@ -836,6 +799,8 @@ pub fn run_impact<M: ConstitutiveModel>(cfg: &ImpactConfig, model: M) -> Result<
                 centroid0: c,
                 volume0: s.elements[e].v0,
                 failed_at: if tf.is_nan() { None } else { Some(tf) },
+                p_low: s.states[e].p_low,
+                p_high: s.states[e].p_high,
             }
         })
         .collect();

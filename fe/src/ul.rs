@@ -39,60 +39,11 @@
 use materials::{ConstitutiveModel, MatState};
 use serde::{Deserialize, Serialize};
 
-/// Natural coordinates of the 8 nodes (nodes 0-3 the face zeta = -1
-/// counter-clockwise seen from zeta = +1, nodes 4-7 the face zeta = +1).
-pub const XI: [[f64; 3]; 8] = [
-    [-1.0, -1.0, -1.0],
-    [1.0, -1.0, -1.0],
-    [1.0, 1.0, -1.0],
-    [-1.0, 1.0, -1.0],
-    [-1.0, -1.0, 1.0],
-    [1.0, -1.0, 1.0],
-    [1.0, 1.0, 1.0],
-    [-1.0, 1.0, 1.0],
-];
-
-/// The six faces, local nodes counter-clockwise seen from outside.
-pub const FACES: [[usize; 4]; 6] = [
-    [0, 3, 2, 1],
-    [4, 5, 6, 7],
-    [0, 1, 5, 4],
-    [1, 2, 6, 5],
-    [2, 3, 7, 6],
-    [3, 0, 4, 7],
-];
-
-/// FB81 eq. (21) hourglass base vectors at the nodes:
-/// `h1 = eta zeta, h2 = zeta xi, h3 = xi eta, h4 = xi eta zeta`.
-pub const HG: [[f64; 8]; 4] = [
-    [1.0, 1.0, -1.0, -1.0, -1.0, -1.0, 1.0, 1.0],
-    [1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0],
-    [1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0],
-    [-1.0, 1.0, -1.0, 1.0, 1.0, -1.0, 1.0, -1.0],
-];
+pub use crate::hex8::{quad_area, FACES, HG, XI};
+use crate::hex8::shape;
 
 /// Nodal coordinates or velocities of one element, `x[I][i]`.
 pub type Nodes = [[f64; 3]; 8];
-
-/// Natural derivatives `dN_I/dxi_k` of the trilinear shape functions and
-/// the shape functions at a point.
-#[inline(always)]
-fn shape(p: [f64; 3]) -> ([f64; 8], [[f64; 3]; 8]) {
-    let mut n = [0.0; 8];
-    let mut d = [[0.0; 3]; 8];
-    for (i, c) in XI.iter().enumerate() {
-        let a = 1.0 + c[0] * p[0];
-        let b = 1.0 + c[1] * p[1];
-        let e = 1.0 + c[2] * p[2];
-        n[i] = 0.125 * a * b * e;
-        d[i] = [
-            0.125 * c[0] * b * e,
-            0.125 * a * c[1] * e,
-            0.125 * a * b * c[2],
-        ];
-    }
-    (n, d)
-}
 
 /// The current-configuration kinematics of one element.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -218,19 +169,6 @@ impl Gradient {
     }
 }
 
-/// Area of a (possibly warped) quadrilateral: half the cross product of its diagonals.
-#[inline]
-pub fn quad_area(p: [[f64; 3]; 4]) -> f64 {
-    let d1 = [p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]];
-    let d2 = [p[3][0] - p[1][0], p[3][1] - p[1][1], p[3][2] - p[1][2]];
-    let c = [
-        d1[1] * d2[2] - d1[2] * d2[1],
-        d1[2] * d2[0] - d1[0] * d2[2],
-        d1[0] * d2[1] - d1[1] * d2[0],
-    ];
-    0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt()
-}
-
 /// Characteristic length `V / A_max` (largest face area), the length of
 /// the hexahedron's stable step (BLM section 6.3; LS-DYNA's choice).
 #[inline]
@@ -317,6 +255,11 @@ pub struct UlState {
     pub hourglass_work: f64,
     /// Work done on the bulk viscosity (J), >= 0.
     pub viscous_work: f64,
+    /// Extremes of the material pressure seen so far (Pa, compression
+    /// positive): `p_low` the most tensile (negative), `p_high` the most
+    /// compressive.
+    pub p_low: f64,
+    pub p_high: f64,
 }
 
 /// Fixed data of one element.
@@ -375,6 +318,10 @@ pub fn element_step<M: ConstitutiveModel>(
     let rho = rho0 * el.v0 / vol;
     let diss = model.update(rho, &l, dt, &mut st.mat);
     st.dissipated += diss * vol;
+    // the pressure this density means (before a failure cut-off)
+    let p_kin = materials::pressure(model.bulk_modulus(), rho0, rho);
+    st.p_low = st.p_low.min(p_kin);
+    st.p_high = st.p_high.max(p_kin);
     // stress (tension positive): sigma = S - p I, minus the bulk viscosity
     let k = model.bulk_modulus();
     let gm = model.shear_modulus();

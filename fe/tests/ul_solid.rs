@@ -4,7 +4,8 @@
 //! wall, Hertz (McLaskey & Glaser 2012 eq. 7, data.md section 4), and
 //! bit-identical results for 1 and 2 threads.
 
-use fe::ball::{ball, HexMesh};
+use fe::ball::{ball, retain};
+use fe::Mesh;
 use fe::impact::{UlConfig, UlSolid};
 use fe::ul::BulkViscosity;
 use materials::{ConstitutiveModel, Elastic};
@@ -14,7 +15,7 @@ const NU: f64 = 0.33;
 const RHO: f64 = 900.0;
 
 /// A column `a x a x len` standing on z = 0 with `nz` elements along z.
-fn column(a: f64, len: f64, nz: usize) -> HexMesh {
+fn column(a: f64, len: f64, nz: usize) -> Mesh {
     let mut nodes = Vec::new();
     for k in 0..=nz {
         let z = len * k as f64 / nz as f64;
@@ -28,7 +29,12 @@ fn column(a: f64, len: f64, nz: usize) -> HexMesh {
             [b, b + 1, b + 2, b + 3, b + 4, b + 5, b + 6, b + 7]
         })
         .collect();
-    HexMesh { nodes, elements }
+    Mesh {
+        nodes,
+        class: vec![0; nz],
+        elements,
+        layers: None,
+    }
 }
 
 /// 1-D strain (lateral motion fixed): a column falling at `v` onto the
@@ -98,7 +104,7 @@ fn quarter_ball<M: ConstitutiveModel>(
     cfg: UlConfig,
 ) -> UlSolid<M> {
     let full = ball(d, n, [0.0, 0.0, 0.5 * d]).unwrap();
-    let q = full.retain(|c| c[0] > 0.0 && c[1] > 0.0);
+    let q = retain(&full, |c| c[0] > 0.0 && c[1] > 0.0);
     let mut s = UlSolid::new(&q, mat, cfg, [0.0, 0.0, -v], 0.5 * d).unwrap();
     let tol = 1e-9 * d;
     for i in 0..q.nodes.len() {

@@ -14,7 +14,8 @@
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
-use fe::impact::{run_impact, FeError, ImpactConfig, ImpactRun, UlConfig};
+use fe::impact::{run_impact, ImpactConfig, ImpactRun, UlConfig};
+use fe::FeError;
 use fe::ul::BulkViscosity;
 use materials::{IceModel, Tippmann};
 use serde::Serialize;
@@ -102,14 +103,14 @@ pub struct FirstFailureSummary {
 
 fn fe_error(e: FeError) -> Error {
     match e {
-        FeError::Parameter { .. } | FeError::Mesh(_) | FeError::Element { .. } => Error::Scenario {
+        FeError::OutOfRange { .. } | FeError::Mesh(_) | FeError::Input(_) => Error::Scenario {
             origin: "hail solid-fe".into(),
             field: "(fe)".into(),
             message: e.to_string(),
         },
         e => Error::RunFailed {
             time_s: match &e {
-                FeError::Unstable { time, .. } | FeError::Ended { time, .. } => *time,
+                FeError::Unstable { time, .. } => *time,
                 _ => 0.0,
             },
             unit: "fe solid".into(),
