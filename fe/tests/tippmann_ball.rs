@@ -1,0 +1,141 @@
+//! The reference hailstone (50 mm, 70 m/s, Tippmann ice of
+//! models/ice/tippmann.toml) in explicit FE on the rigid wall, first 20 us,
+//! at two meshes (n = 12 and 16: 6,912 and 16,384 hexahedra; at n = 8 the
+//! one-point elements' numerical precursor, one element per step, already
+//! fails elements 5-10 mm from the contact before a P wave could arrive,
+//! p_max being 0.2 % of the contact pressure): where failure starts and when the rear of the stone
+//! fails, checked against what a reader can recompute:
+//! - causality: no element fails before a P wave (`c_p = sqrt((K + 4G/3) /
+//!   rho)`, 3.93 km/s) from the loaded contact patch (radius at most the
+//!   geometric overlap `a = sqrt(2 R v t)`) can have reached its nearest
+//!   node, allowing the one element a disturbance crosses per explicit
+//!   step;
+//! - failure starts at the contact (the first failed elements within 30
+//!   degrees of the contact pole, in the outer 15 % of the radius, in the
+//!   first microsecond);
+//! - the rear cap (polar angle > 150 degrees, r > 0.8 R) is failed for at
+//!   least half of its volume by 17 us: the compressive wave reaches the
+//!   rear face at D / c_p = 12.7 us and returns as tension (data.md
+//!   section 4), far above p_max = 0.517 MPa;
+//! - both meshes agree on the rear cap's half-failure time within 2.5 us,
+//!   and more than 40 % of the stone has failed by 20 us on both (the
+//!   finding of docs/solid-phase-fe.md: the continuum model itself fails
+//!   the stone in its solid phase).
+
+use fe::impact::{run_impact, ImpactConfig, ImpactRun};
+use materials::{ConstitutiveModel, IceModel, Tippmann};
+
+fn run(n: usize) -> ImpactRun {
+    let cfg = ImpactConfig {
+        divisions: n,
+        t_end: 2e-5,
+        dt_out: 1e-6,
+        ..ImpactConfig::default()
+    };
+    let r = run_impact(&cfg, Tippmann::new(&IceModel::default())).unwrap();
+    assert!(r.ended_early.is_none(), "{:?}", r.ended_early);
+    r
+}
+
+/// Time by which half of the rear cap's volume has failed (s).
+fn rear_half_time(r: &ImpactRun) -> Option<f64> {
+    let rad = 0.5 * r.config.diameter;
+    let mut cap: Vec<(f64, f64)> = r
+        .element_map
+        .iter()
+        .filter(|e| {
+            let c = e.centroid0;
+            let d = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+            d > 0.8 * rad && (-c[2] / d).acos().to_degrees() > 150.0
+        })
+        .map(|e| (e.failed_at.unwrap_or(f64::INFINITY), e.volume0))
+        .collect();
+    cap.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = cap.iter().map(|c| c.1).sum();
+    let mut acc = 0.0;
+    for (t, v) in cap {
+        acc += v;
+        if acc >= 0.5 * total {
+            return t.is_finite().then_some(t);
+        }
+    }
+    None
+}
+
+#[test]
+fn tippmann_ball_failure_starts_at_the_contact_and_the_rear_fails_by_reflection() {
+    let cp = Tippmann::new(&IceModel::default()).wave_speed();
+    let mut halves = Vec::new();
+    for n in [12usize, 16] {
+        let r = run(n);
+        let rad = 0.5 * r.config.diameter;
+        let v = r.config.velocity;
+        let ff = r.first_failure.as_ref().expect("the stone fails");
+        let mesh = fe::ball::ball(r.config.diameter, n, [0.0, 0.0, 0.0]).unwrap();
+        let worst_causal = r
+            .element_map
+            .iter()
+            .enumerate()
+            .filter_map(|(k, e)| {
+                let t = e.failed_at?;
+                // nearest node's distance from the contact pole (0, 0, -R),
+                // minus the overlap radius and one element (a disturbance
+                // crosses one element per explicit step: the numerical
+                // precursor, whose small amplitude exceeds p_max next to a
+                // contact pressure of ~250 MPa)
+                let x = fe::ball::element_nodes(&mesh, k);
+                let d = x
+                    .iter()
+                    .map(|x| (x[0] * x[0] + x[1] * x[1] + (x[2] + rad).powi(2)).sqrt())
+                    .fold(f64::INFINITY, f64::min);
+                let size = fe::hex8::FACES
+                    .iter()
+                    .flat_map(|f| (0..4).map(move |i| (f[i], f[(i + 1) % 4])))
+                    .map(|(a, b)| {
+                        ((x[a][0] - x[b][0]).powi(2) + (x[a][1] - x[b][1]).powi(2) + (x[a][2] - x[b][2]).powi(2)).sqrt()
+                    })
+                    .fold(0.0, f64::max);
+                let reach = d - (2.0 * rad * v * t).sqrt() - size;
+                (reach > 1e-3).then_some((t / (reach / cp), k, t, reach))
+            })
+            .fold((f64::INFINITY, 0, 0.0, 0.0), |m, x| if x.0 < m.0 { x } else { m });
+        let f20 = r.samples.last().unwrap().failed_fraction;
+        let half = rear_half_time(&r);
+        let f10: f64 = r.samples[..10].iter().map(|s| s.force).sum::<f64>() / 10.0;
+        let f20m: f64 = r.samples[10..20].iter().map(|s| s.force).sum::<f64>() / 10.0;
+        println!(
+            "n = {n} ({} elements): first failure {:.2} us, {} elements at r/R {:.3}, polar {:.1} deg; \
+             min t_fail / t_arrival {:.3}; rear cap half failed at {:?} us; failed {:.3} at 10 us, {f20:.3} at 20 us; \
+             10 us mean force {:.2} / {:.2} kN (0-10 / 10-20 us)",
+            r.elements,
+            ff.time * 1e6,
+            ff.points.len(),
+            ff.points[0].r_over_radius,
+            ff.points[0].polar_deg,
+            worst_causal.0,
+            half.map(|t| t * 1e6),
+            r.samples[9].failed_fraction,
+            f10 / 1e3,
+            f20m / 1e3
+        );
+        assert!(ff.time < 1e-6, "first failure at {:.2} us", ff.time * 1e6);
+        for p in &ff.points {
+            assert!(p.polar_deg < 30.0 && p.r_over_radius > 0.85, "first failure at {p:?}");
+        }
+        assert!(
+            worst_causal.0 >= 0.9,
+            "element {} failed at {:.2} us, before a P wave could cross the {:.2} mm from the contact patch",
+            worst_causal.1,
+            worst_causal.2 * 1e6,
+            worst_causal.3 * 1e3
+        );
+        let half = half.expect("half of the rear cap fails within 20 us");
+        assert!(half < 17e-6, "rear cap half failed at {:.2} us", half * 1e6);
+        assert!(f20 > 0.4, "failed fraction at 20 us {f20}");
+        halves.push(half);
+    }
+    assert!(
+        (halves[0] - halves[1]).abs() < 2.5e-6,
+        "rear-cap failure time differs between the meshes: {halves:?}"
+    );
+}
