@@ -301,3 +301,47 @@ fn summarize(run: &ImpactRun, ice: &IceModel, wall: f64) -> SolidFeSummary {
         wall_time_s: wall,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The scenario's fields reach the FE run (diameter, velocity, an
+    /// `[ice]` override), every output is written, and bad options are
+    /// input errors naming the field.
+    #[test]
+    fn solid_fe_runs_a_scenario_and_writes_its_outputs() {
+        let sc = Scenario::from_text(
+            "[projectile]\ndiameter_m = 0.04\nvelocity_mps = 50.0\n[ice]\np_max_Pa = 1.0e6\n",
+            None,
+            &[],
+        )
+        .unwrap();
+        let dir = std::env::temp_dir().join(format!("hail-solid-fe-{}", std::process::id()));
+        let opt = SolidFeOptions {
+            divisions: 4,
+            end_time_s: 3e-6,
+            ..SolidFeOptions::default()
+        };
+        let s = run_solid_fe(&sc, &opt, &dir).unwrap();
+        assert_eq!(s.status, "completed");
+        assert_eq!(s.diameter_m, 0.04);
+        assert_eq!(s.impact_velocity_mps, 50.0);
+        assert_eq!(s.ice.p_max, 1.0e6);
+        assert_eq!(s.elements, 4 * 4 * 4 + 6 * 4 * 4 * 2);
+        for f in ["forces.csv", "failure.csv", "energy.csv", "failure_map.csv", "summary.json"] {
+            let text = std::fs::read_to_string(dir.join(f)).unwrap();
+            assert!(text.lines().count() > 1, "{f} is empty");
+        }
+        let forces = std::fs::read_to_string(dir.join("forces.csv")).unwrap();
+        assert_eq!(forces.lines().count(), 1 + 3);
+        let bad = SolidFeOptions {
+            divisions: 5,
+            ..opt.clone()
+        };
+        let e = run_solid_fe(&sc, &bad, &dir).unwrap_err();
+        assert_eq!(e.kind(), crate::ErrorKind::Input, "{e}");
+        assert!(e.to_string().contains("divisions"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
