@@ -57,9 +57,18 @@ fn main() {
         r.wall_impulse / (r.mass * cfg.velocity)
     );
     if let Some(ff) = &r.first_failure {
-        eprintln!("first failure at {:.2} us: {} elements", ff.time * 1e6, ff.points.len());
+        eprintln!(
+            "first failure at {:.2} us: {} elements",
+            ff.time * 1e6,
+            ff.points.len()
+        );
         for p in ff.points.iter().take(8) {
-            eprintln!("  r/R {:.3} polar {:.1} deg z {:.2} mm", p.r_over_radius, p.polar_deg, p.centroid[2] * 1e3);
+            eprintln!(
+                "  r/R {:.3} polar {:.1} deg z {:.2} mm",
+                p.r_over_radius,
+                p.polar_deg,
+                p.centroid[2] * 1e3
+            );
         }
     }
     // failure time by region of the initial stone: polar-angle bins x radius bins
@@ -69,12 +78,18 @@ fn main() {
         for e in &r.element_map {
             let c = e.centroid0;
             let d = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-            let th = if d > 0.0 { (-c[2] / d).acos().to_degrees() } else { 0.0 };
+            let th = if d > 0.0 {
+                (-c[2] / d).acos().to_degrees()
+            } else {
+                0.0
+            };
             out += &format!(
                 "{:.4},{:.2},{},{:.4},{:.3}\n",
                 d / rr,
                 th,
-                e.failed_at.map(|t| format!("{:.3}", t * 1e6)).unwrap_or_default(),
+                e.failed_at
+                    .map(|t| format!("{:.3}", t * 1e6))
+                    .unwrap_or_default(),
                 e.p_low / 1e6,
                 e.p_high / 1e6
             );

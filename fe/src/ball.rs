@@ -29,7 +29,11 @@ pub fn element_nodes(mesh: &Mesh, e: usize) -> Nodes {
 /// Total volume of a mesh (m^3; inverted elements count 0).
 pub fn volume(mesh: &Mesh) -> f64 {
     (0..mesh.elements.len())
-        .map(|e| node_volumes(&element_nodes(mesh, e)).map(|r| r.1).unwrap_or(0.0))
+        .map(|e| {
+            node_volumes(&element_nodes(mesh, e))
+                .map(|r| r.1)
+                .unwrap_or(0.0)
+        })
         .sum()
 }
 
@@ -78,10 +82,18 @@ pub fn retain(mesh: &Mesh, keep: impl Fn([f64; 3]) -> bool) -> Mesh {
 /// core elements per edge (`2 <= n <= 200`, even, so the poles are nodes).
 pub fn ball(diameter: f64, n: usize, centre: [f64; 3]) -> Result<Mesh> {
     if !(diameter.is_finite() && diameter > 0.0) {
-        return Err(FeError::range("ball diameter", diameter, "a finite length > 0"));
+        return Err(FeError::range(
+            "ball diameter",
+            diameter,
+            "a finite length > 0",
+        ));
     }
-    if !(2..=200).contains(&n) || n % 2 != 0 {
-        return Err(FeError::range("ball divisions", n, "an even integer from 2 to 200"));
+    if !(2..=200).contains(&n) || !n.is_multiple_of(2) {
+        return Err(FeError::range(
+            "ball divisions",
+            n,
+            "an even integer from 2 to 200",
+        ));
     }
     let r = 0.5 * diameter;
     let core = 0.5; // core half-width / R
@@ -212,11 +224,17 @@ mod tests {
                 .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
                 .fold(0.0, f64::max);
             assert!((rmax - 0.5 * d).abs() < 1e-12);
-            assert!(m.nodes.iter().any(|p| (p[2] + 0.5 * d).abs() < 1e-15 && p[0].abs() < 1e-15));
+            assert!(m
+                .nodes
+                .iter()
+                .any(|p| (p[2] + 0.5 * d).abs() < 1e-15 && p[0].abs() < 1e-15));
         }
         // faceted volume: error positive, shrinking like 1/n^2
         assert!(errs[0] > 0.0 && errs[1] > 0.0 && errs[2] > 0.0, "{errs:?}");
-        assert!(errs[2] < errs[1] / 3.0 && errs[1] < errs[0] / 3.0, "{errs:?}");
+        assert!(
+            errs[2] < errs[1] / 3.0 && errs[1] < errs[0] / 3.0,
+            "{errs:?}"
+        );
     }
 
     #[test]

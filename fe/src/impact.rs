@@ -74,7 +74,8 @@ impl Default for UlConfig {
 
 impl UlConfig {
     fn validate(&self) -> Result<()> {
-        let bad = |field: &str, value: f64, allowed: &str| Err(FeError::range(field, value, allowed));
+        let bad =
+            |field: &str, value: f64, allowed: &str| Err(FeError::range(field, value, allowed));
         if !(self.hourglass.is_finite() && self.hourglass >= 0.0 && self.hourglass <= 1.0) {
             return bad("hourglass", self.hourglass, "0 <= kappa <= 1");
         }
@@ -219,7 +220,10 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         radius: f64,
     ) -> Result<Self> {
         cfg.validate()?;
-        for (c, field) in velocity.iter().zip(["velocity.x", "velocity.y", "velocity.z"]) {
+        for (c, field) in velocity
+            .iter()
+            .zip(["velocity.x", "velocity.y", "velocity.z"])
+        {
             if !c.is_finite() {
                 return Err(FeError::range(field, c, "a finite velocity"));
             }
@@ -232,7 +236,9 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         let mut dt0 = f64::INFINITY;
         for (e, conn) in mesh.elements.iter().enumerate() {
             if conn.iter().any(|&n| n as usize >= nn) {
-                return Err(FeError::Mesh(format!("element {e}: node index out of range")));
+                return Err(FeError::Mesh(format!(
+                    "element {e}: node index out of range"
+                )));
             }
             let xe = element_nodes(mesh, e);
             let (nv, vol) =
@@ -458,7 +464,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                     *fb = ev.f;
                     *out = ElemOut {
                         dt: ev.dt_crit,
-                        inverted: ev.min_jacobian <= 0.0 || !(ev.volume > 0.0),
+                        inverted: ev.min_jacobian <= 0.0 || ev.volume.is_nan() || ev.volume <= 0.0,
                         newly_failed: st.mat.failed && !was,
                     };
                 });
@@ -530,7 +536,12 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         self.dt_next = self.cfg.dt_safety * dtc;
         // failure bookkeeping (sequential: reproducible sums)
         let mut any_new = false;
-        for ((o, el), tf) in self.eout.iter().zip(&self.elements).zip(&mut self.fail_time) {
+        for ((o, el), tf) in self
+            .eout
+            .iter()
+            .zip(&self.elements)
+            .zip(&mut self.fail_time)
+        {
             if o.newly_failed {
                 self.failed_volume0 += el.v0;
                 *tf = self.time;
@@ -751,7 +762,11 @@ pub struct ElementRecord {
 /// node starts on `z = 0`, so contact begins at `t = 0`.
 pub fn run_impact<M: ConstitutiveModel>(cfg: &ImpactConfig, model: M) -> Result<ImpactRun> {
     if !(cfg.velocity.is_finite() && cfg.velocity >= 0.0) {
-        return Err(FeError::range("velocity", cfg.velocity, "a finite speed >= 0"));
+        return Err(FeError::range(
+            "velocity",
+            cfg.velocity,
+            "a finite speed >= 0",
+        ));
     }
     if !(cfg.t_end.is_finite() && cfg.t_end > 0.0) {
         return Err(FeError::range("t_end", cfg.t_end, "a finite time > 0"));

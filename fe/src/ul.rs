@@ -39,8 +39,8 @@
 use materials::{ConstitutiveModel, MatState};
 use serde::{Deserialize, Serialize};
 
-pub use crate::hex8::{quad_area, FACES, HG, XI};
 use crate::hex8::shape;
+pub use crate::hex8::{quad_area, FACES, HG, XI};
 
 /// Nodal coordinates or velocities of one element, `x[I][i]`.
 pub type Nodes = [[f64; 3]; 8];
@@ -201,9 +201,7 @@ pub fn node_volumes(x: &Nodes) -> Result<([f64; 8], f64), String> {
             - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
             + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
         if det.is_nan() || det <= 0.0 {
-            return Err(format!(
-                "non-positive Jacobian {det:.3e} at a Gauss point"
-            ));
+            return Err(format!("non-positive Jacobian {det:.3e} at a Gauss point"));
         }
         for a in 0..8 {
             nv[a] += n[a] * det;
@@ -345,7 +343,8 @@ pub fn element_step<M: ConstitutiveModel>(
     let mut f = [[0.0; 3]; 8];
     for n in 0..8 {
         for i in 0..3 {
-            f[n][i] = sig[i][0] * g_new.b[0][n] + sig[i][1] * g_new.b[1][n] + sig[i][2] * g_new.b[2][n];
+            f[n][i] =
+                sig[i][0] * g_new.b[0][n] + sig[i][1] * g_new.b[1][n] + sig[i][2] * g_new.b[2][n];
         }
     }
     // FB81 stiffness hourglass, rate form in the current configuration
@@ -438,7 +437,11 @@ mod tests {
         let l = g.velocity_gradient(&v);
         for i in 0..3 {
             for j in 0..3 {
-                assert!((l[i * 3 + j] - a[i][j]).abs() < 1e-10, "L[{i}][{j}] = {}", l[i * 3 + j]);
+                assert!(
+                    (l[i * 3 + j] - a[i][j]).abs() < 1e-10,
+                    "L[{i}][{j}] = {}",
+                    l[i * 3 + j]
+                );
             }
         }
         let gam = g.gamma(&x);
@@ -468,10 +471,23 @@ mod tests {
                 xm[n][i] += 0.5 * dt * v[n][i];
             }
         }
-        let ev = element_step(&mat, &el, 0.1, BulkViscosity::NONE, &xm, &xn, &v, dt, &mut st);
+        let ev = element_step(
+            &mat,
+            &el,
+            0.1,
+            BulkViscosity::NONE,
+            &xm,
+            &xn,
+            &v,
+            dt,
+            &mut st,
+        );
         let qmax = st.q_hg.iter().flatten().fold(0.0f64, |m, q| m.max(q.abs()));
         let fmax = ev.f.iter().flatten().fold(0.0f64, |m, q| m.max(q.abs()));
-        assert!(qmax < 1e-9 * fmax, "hourglass stress {qmax:e} vs force {fmax:e}");
+        assert!(
+            qmax < 1e-9 * fmax,
+            "hourglass stress {qmax:e} vs force {fmax:e}"
+        );
         // the forces of a homogeneous stress sum to zero
         for i in 0..3 {
             let s: f64 = (0..8).map(|n| ev.f[n][i]).sum();
@@ -528,13 +544,26 @@ mod tests {
                     xm[n][i] = 0.5 * (x[n][i] + xn[n][i]);
                 }
             }
-            element_step(&mat, &el, 0.1, BulkViscosity::NONE, &xm, &xn, &v, dt, &mut st);
+            element_step(
+                &mat,
+                &el,
+                0.1,
+                BulkViscosity::NONE,
+                &xm,
+                &xn,
+                &v,
+                dt,
+                &mut st,
+            );
             smax = smax
                 .max(st.mat.p.abs())
                 .max(st.mat.s.iter().fold(0.0f64, |m, s| m.max(s.abs())));
             x = xn;
         }
         // a 1e-6 strain would be 4e3 Pa of shear stress
-        assert!(smax < 1.0, "stress after a 1.98 rad rigid rotation: {smax:e} Pa");
+        assert!(
+            smax < 1.0,
+            "stress after a 1.98 rad rigid rotation: {smax:e} Pa"
+        );
     }
 }

@@ -92,13 +92,19 @@ fn tippmann_ball_failure_starts_at_the_contact_and_the_rear_fails_by_reflection(
                     .iter()
                     .flat_map(|f| (0..4).map(move |i| (f[i], f[(i + 1) % 4])))
                     .map(|(a, b)| {
-                        ((x[a][0] - x[b][0]).powi(2) + (x[a][1] - x[b][1]).powi(2) + (x[a][2] - x[b][2]).powi(2)).sqrt()
+                        ((x[a][0] - x[b][0]).powi(2)
+                            + (x[a][1] - x[b][1]).powi(2)
+                            + (x[a][2] - x[b][2]).powi(2))
+                        .sqrt()
                     })
                     .fold(0.0, f64::max);
                 let reach = d - (2.0 * rad * v * t).sqrt() - size;
                 (reach > 1e-3).then_some((t / (reach / cp), k, t, reach))
             })
-            .fold((f64::INFINITY, 0, 0.0, 0.0), |m, x| if x.0 < m.0 { x } else { m });
+            .fold(
+                (f64::INFINITY, 0, 0.0, 0.0),
+                |m, x| if x.0 < m.0 { x } else { m },
+            );
         let f20 = r.samples.last().unwrap().failed_fraction;
         let half = rear_half_time(&r);
         let f10: f64 = r.samples[..10].iter().map(|s| s.force).sum::<f64>() / 10.0;
@@ -120,7 +126,10 @@ fn tippmann_ball_failure_starts_at_the_contact_and_the_rear_fails_by_reflection(
         );
         assert!(ff.time < 1e-6, "first failure at {:.2} us", ff.time * 1e6);
         for p in &ff.points {
-            assert!(p.polar_deg < 30.0 && p.r_over_radius > 0.85, "first failure at {p:?}");
+            assert!(
+                p.polar_deg < 30.0 && p.r_over_radius > 0.85,
+                "first failure at {p:?}"
+            );
         }
         assert!(
             worst_causal.0 >= 0.9,

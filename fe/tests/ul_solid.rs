@@ -5,9 +5,9 @@
 //! bit-identical results for 1 and 2 threads.
 
 use fe::ball::{ball, retain};
-use fe::Mesh;
 use fe::impact::{UlConfig, UlSolid};
 use fe::ul::BulkViscosity;
+use fe::Mesh;
 use materials::{ConstitutiveModel, Elastic};
 
 const E: f64 = 9.38e9;
@@ -87,7 +87,10 @@ fn column_wave_speed_and_force_in_1d_strain() {
         100.0 * (t_end / t_c - 1.0),
         2.0 * len / t_end
     );
-    assert!((plateau / f_exact - 1.0).abs() < 0.02, "plateau {plateau} vs {f_exact}");
+    assert!(
+        (plateau / f_exact - 1.0).abs() < 0.02,
+        "plateau {plateau} vs {f_exact}"
+    );
     assert!((t_end / t_c - 1.0).abs() < 0.02, "contact {t_end} vs {t_c}");
     // after the contact the column moves up at (almost) v: momentum reversed
     let p = s.momentum()[2];
@@ -175,7 +178,10 @@ fn hertz_peak_and_duration() {
     let d1 = (1.0 - NU * NU) / (std::f64::consts::PI * E);
     let f_max = 1.917 * RHO.powf(0.6) * d1.powf(-0.4) * r * r * v.powf(1.2);
     let t_c = 4.53 * (4.0 * std::f64::consts::PI * RHO * d1 / 3.0).powf(0.4) * r * v.powf(-0.2);
-    let n: usize = std::env::var("HERTZ_N").ok().and_then(|s| s.parse().ok()).unwrap_or(16);
+    let n: usize = std::env::var("HERTZ_N")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(16);
     let cfg = UlConfig {
         bulk_viscosity: BulkViscosity::NONE,
         ..UlConfig::default()
@@ -190,8 +196,14 @@ fn hertz_peak_and_duration() {
         s.advance_to(t).unwrap();
         f.push((t, 4.0 * (s.wall_impulse - j0) / h));
     }
-    let (peak, t_peak) = f.iter().fold((0.0f64, 0.0), |m, p| if p.1 > m.0 { (p.1, p.0) } else { m });
-    let t_end = f.iter().filter(|p| p.1 > 0.0).map(|p| p.0).fold(0.0, f64::max);
+    let (peak, t_peak) = f
+        .iter()
+        .fold((0.0f64, 0.0), |m, p| if p.1 > m.0 { (p.1, p.0) } else { m });
+    let t_end = f
+        .iter()
+        .filter(|p| p.1 > 0.0)
+        .map(|p| p.0)
+        .fold(0.0, f64::max);
     println!(
         "Hertz, quarter ball n = {n} ({} elements, full ball {}), 20 m/s: peak {:.2} kN at {:.1} us vs {:.2} kN ({:+.1}%); \
          contact {:.1} us vs {:.1} us ({:+.1}%)",
@@ -206,7 +218,10 @@ fn hertz_peak_and_duration() {
         100.0 * (t_end / t_c - 1.0)
     );
     assert!((peak / f_max - 1.0).abs() < 0.05, "peak {peak} vs {f_max}");
-    assert!((t_end / t_c - 1.0).abs() < 0.05, "duration {t_end} vs {t_c}");
+    assert!(
+        (t_end / t_c - 1.0).abs() < 0.05,
+        "duration {t_end} vs {t_c}"
+    );
 }
 
 /// Bit-identical state for 1 and 2 threads (fixed-order gather, sequential
@@ -214,13 +229,23 @@ fn hertz_peak_and_duration() {
 #[test]
 fn bit_for_bit_with_1_and_2_threads() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let ice = materials::Tippmann::new(&materials::IceModel::default());
             let mesh = ball(0.05, 6, [0.0, 0.0, 0.025]).unwrap();
-            let mut s = UlSolid::new(&mesh, ice, UlConfig::default(), [0.0, 0.0, -70.0], 0.025).unwrap();
+            let mut s =
+                UlSolid::new(&mesh, ice, UlConfig::default(), [0.0, 0.0, -70.0], 0.025).unwrap();
             s.advance_to(5e-6).unwrap();
-            (s.x.clone(), s.v.clone(), s.wall_impulse, s.failed_fraction(), s.steps)
+            (
+                s.x.clone(),
+                s.v.clone(),
+                s.wall_impulse,
+                s.failed_fraction(),
+                s.steps,
+            )
         })
     };
     let a = run(1);

@@ -15,8 +15,8 @@
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use fe::impact::{run_impact, ImpactConfig, ImpactRun, UlConfig};
-use fe::FeError;
 use fe::ul::BulkViscosity;
+use fe::FeError;
 use materials::{IceModel, Tippmann};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -229,7 +229,13 @@ fn write_outputs(run: &ImpactRun, out: &Path) -> Result<()> {
 
 /// Mean of the interval forces over the `w` intervals ending at sample `k`.
 fn window_mean(run: &ImpactRun, k: usize, w: usize) -> Option<f64> {
-    (k + 1 >= w).then(|| run.samples[k + 1 - w..=k].iter().map(|s| s.force).sum::<f64>() / w as f64)
+    (k + 1 >= w).then(|| {
+        run.samples[k + 1 - w..=k]
+            .iter()
+            .map(|s| s.force)
+            .sum::<f64>()
+            / w as f64
+    })
 }
 
 fn summarize(run: &ImpactRun, ice: &IceModel, wall: f64) -> SolidFeSummary {
@@ -239,7 +245,7 @@ fn summarize(run: &ImpactRun, ice: &IceModel, wall: f64) -> SolidFeSummary {
     let mut peak: Option<(f64, f64)> = None;
     for k in 0..run.samples.len() {
         if let Some(m) = window_mean(run, k, w) {
-            if peak.is_none_or(|p| m > p.0) {
+            if peak.map_or(true, |p| m > p.0) {
                 peak = Some((m, run.samples[k].time - 0.5 * w as f64 * c.dt_out));
             }
         }
@@ -247,7 +253,11 @@ fn summarize(run: &ImpactRun, ice: &IceModel, wall: f64) -> SolidFeSummary {
     let mut solid_phase = Vec::new();
     let mut tk = 1e-5;
     while tk <= t_reached * (1.0 + 1e-9) {
-        if let Some(k) = run.samples.iter().position(|s| (s.time - tk).abs() < 0.5 * c.dt_out) {
+        if let Some(k) = run
+            .samples
+            .iter()
+            .position(|s| (s.time - tk).abs() < 0.5 * c.dt_out)
+        {
             solid_phase.push((tk, run.samples[k].failed_fraction, window_mean(run, k, w)));
         }
         tk += 1e-5;
@@ -329,7 +339,13 @@ mod tests {
         assert_eq!(s.impact_velocity_mps, 50.0);
         assert_eq!(s.ice.p_max, 1.0e6);
         assert_eq!(s.elements, 4 * 4 * 4 + 6 * 4 * 4 * 2);
-        for f in ["forces.csv", "failure.csv", "energy.csv", "failure_map.csv", "summary.json"] {
+        for f in [
+            "forces.csv",
+            "failure.csv",
+            "energy.csv",
+            "failure_map.csv",
+            "summary.json",
+        ] {
             let text = std::fs::read_to_string(dir.join(f)).unwrap();
             assert!(text.lines().count() > 1, "{f} is empty");
         }

@@ -58,7 +58,11 @@ fn fe(n: usize) -> (Vec<(f64, f64)>, usize) {
         ..ImpactConfig::default()
     };
     let run = run_impact(&cfg, Tippmann::new(&IceModel::default())).unwrap();
-    assert!(run.ended_early.is_none(), "FE ended early: {:?}", run.ended_early);
+    assert!(
+        run.ended_early.is_none(),
+        "FE ended early: {:?}",
+        run.ended_early
+    );
     let out = TIMES_US
         .iter()
         .map(|&k| {
@@ -76,7 +80,10 @@ fn sph_and_fe_agree_on_the_solid_phase() {
     let spacing = 2.78e-3;
     let (s, np) = sph(spacing);
     let (f, ne) = fe(12);
-    println!("solid phase, SPH dx = {:.2} mm ({np} particles) vs FE n = 12 ({ne} hexahedra):", spacing * 1e3);
+    println!(
+        "solid phase, SPH dx = {:.2} mm ({np} particles) vs FE n = 12 ({ne} hexahedra):",
+        spacing * 1e3
+    );
     let mut bad = Vec::new();
     for (i, &t) in TIMES_US.iter().enumerate() {
         let (fs, ms) = s[i];
@@ -92,7 +99,11 @@ fn sph_and_fe_agree_on_the_solid_phase() {
             bad.push(format!("{t} us: failed fraction {fs:.3} vs {ff:.3}"));
         }
         if (ms / mf - 1.0).abs() > 0.10 {
-            bad.push(format!("{t} us: 10 us force {:.2} vs {:.2} kN", ms / 1e3, mf / 1e3));
+            bad.push(format!(
+                "{t} us: 10 us force {:.2} vs {:.2} kN",
+                ms / 1e3,
+                mf / 1e3
+            ));
         }
     }
     assert!(bad.is_empty(), "SPH and FE disagree: {}", bad.join("; "));
