@@ -77,8 +77,8 @@ pub struct SolidFeSummary {
     pub time_of_peak_10us_s: Option<f64>,
     /// Failed volume fraction at the end.
     pub failed_volume_fraction: f64,
-    /// `(time, failed fraction, 10 us mean force ending there)` at 10, 20, ... us.
-    pub solid_phase: Vec<(f64, f64, Option<f64>)>,
+    /// Failed fraction and 10 us mean force at 10, 20, ... us.
+    pub solid_phase: Vec<SolidPhasePoint>,
     /// When and where the first elements failed.
     pub first_failure: Option<FirstFailureSummary>,
     /// Worst |energy balance error| over the samples.
@@ -87,6 +87,16 @@ pub struct SolidFeSummary {
     pub ice: IceModel,
     pub solver: UlConfig,
     pub wall_time_s: f64,
+}
+
+/// One row of [`SolidFeSummary::solid_phase`].
+#[allow(non_snake_case)]
+#[derive(Debug, Clone, Serialize)]
+pub struct SolidPhasePoint {
+    pub time_s: f64,
+    pub failed_volume_fraction: f64,
+    /// Mean wall force over the 10 us ending at `time_s` (N).
+    pub mean_force_10us_N: Option<f64>,
 }
 
 /// First failure, for the summary.
@@ -99,6 +109,8 @@ pub struct FirstFailureSummary {
     pub r_over_radius: Vec<f64>,
     pub polar_deg: Vec<f64>,
     pub height_m: Vec<f64>,
+    /// Centroids of the first failed elements (m; the stone's axis is x = y = 0).
+    pub centroid_m: Vec<[f64; 3]>,
 }
 
 fn fe_error(e: FeError) -> Error {
@@ -258,7 +270,11 @@ fn summarize(run: &ImpactRun, ice: &IceModel, wall: f64) -> SolidFeSummary {
             .iter()
             .position(|s| (s.time - tk).abs() < 0.5 * c.dt_out)
         {
-            solid_phase.push((tk, run.samples[k].failed_fraction, window_mean(run, k, w)));
+            solid_phase.push(SolidPhasePoint {
+                time_s: tk,
+                failed_volume_fraction: run.samples[k].failed_fraction,
+                mean_force_10us_N: window_mean(run, k, w),
+            });
         }
         tk += 1e-5;
     }
@@ -303,6 +319,7 @@ fn summarize(run: &ImpactRun, ice: &IceModel, wall: f64) -> SolidFeSummary {
             r_over_radius: ff.points.iter().map(|p| p.r_over_radius).collect(),
             polar_deg: ff.points.iter().map(|p| p.polar_deg).collect(),
             height_m: ff.points.iter().map(|p| p.centroid[2]).collect(),
+            centroid_m: ff.points.iter().map(|p| p.centroid).collect(),
         }),
         energy_balance_error: worst,
         hourglass_energy_fraction: hg,
