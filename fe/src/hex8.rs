@@ -62,8 +62,9 @@ pub fn hourglass_base() -> [[f64; 8]; 4] {
     h
 }
 
-/// [`hourglass_base`] as a constant, for the element kernel.
-const HG: [[f64; 8]; 4] = [
+/// [`hourglass_base`] as a constant, for the element kernels (this one and
+/// the updated-Lagrangian [`crate::ul`]).
+pub const HG: [[f64; 8]; 4] = [
     [1.0, 1.0, -1.0, -1.0, -1.0, -1.0, 1.0, 1.0],
     [1.0, -1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0],
     [1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0],
@@ -71,7 +72,7 @@ const HG: [[f64; 8]; 4] = [
 ];
 
 /// Trilinear shape functions and their natural derivatives at a point.
-fn shape(p: [f64; 3]) -> ([f64; 8], [[f64; 3]; 8]) {
+pub fn shape(p: [f64; 3]) -> ([f64; 8], [[f64; 3]; 8]) {
     let mut n = [0.0; 8];
     let mut d = [[0.0; 3]; 8];
     for (i, c) in XI.iter().enumerate() {

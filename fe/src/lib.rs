@@ -16,18 +16,31 @@
 //! - [`solver`]: [`solver::ExplicitSolid`], lumped masses, constraints and
 //!   dashpots per degree of freedom, explicit central differences with the
 //!   stable step, deterministic parallel element loop, energies, state.
+//! - [`ul`]: the same hexahedron in the current configuration
+//!   (updated Lagrangian, large deformation): FB81 uniform gradient of the
+//!   current coordinates, the rate-form [`materials::ConstitutiveModel`]
+//!   (the Tippmann ice the SPH uses), rate-form hourglass stiffness, bulk
+//!   viscosity;
+//! - [`ball`]: a body-fitted hexahedral ball (cube-sphere O-grid);
+//! - [`impact`]: [`impact::UlSolid`], the updated-Lagrangian explicit solid
+//!   on the rigid wall `z = 0` (kinematic or penalty contact, the wall
+//!   reaction recorded), and [`impact::run_impact`], the hailstone on the
+//!   wall with its force, failed volume fraction and first failure.
 //!
 //! Tensors are [`Sym`] (`[xx, yy, zz, xy, yz, zx]`, tensor shear
 //! components), the order of the `materials` crate, so finite-strain
 //! constitutive models (the ice) and the elements share one convention.
 
+pub mod ball;
 pub mod error;
 pub mod hex8;
 pub mod hourglass;
+pub mod impact;
 pub mod material;
 pub mod mesh;
 pub mod solver;
 pub mod surface;
+pub mod ul;
 
 pub use error::{FeError, Result};
 pub use material::{LinearElastic, Material};
