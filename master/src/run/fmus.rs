@@ -97,7 +97,12 @@ fn user_target(dir: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<Sys
             ));
         }
     }
-    Ok(ssp::target_system("target", "target.fmu", "projectile.fmu", gauge))
+    Ok(ssp::target_system(
+        "target",
+        "target.fmu",
+        "projectile.fmu",
+        gauge,
+    ))
 }
 
 fn rigid_wall_system() -> SystemStructure {
