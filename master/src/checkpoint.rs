@@ -217,7 +217,7 @@ impl Plan {
             return Some(Reason::Interrupt);
         }
         self.every_ticks
-            .filter(|&c| done % c == 0)
+            .filter(|&c| done.is_multiple_of(c))
             .map(|_| Reason::Periodic)
     }
 

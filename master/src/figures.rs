@@ -333,7 +333,7 @@ pub fn damage_map_figures(
     ly: f64,
 ) -> Result<Vec<String>> {
     let per = nx * ny;
-    if per == 0 || map.len() % per != 0 {
+    if per == 0 || !map.len().is_multiple_of(per) {
         return Err(Error::io(
             dir,
             std::io::Error::other(format!(

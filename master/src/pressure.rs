@@ -307,7 +307,7 @@ impl Observer for PressureMapObserver {
             self.out = Some(CsvSink::create(&self.tmp, rings.header_fields())?);
             self.rings = Some(rings);
         }
-        if exec.ticks() % self.interval_ticks != 0 {
+        if !exec.ticks().is_multiple_of(self.interval_ticks) {
             return Ok(());
         }
         let rings = self.rings.as_ref().expect("set above");

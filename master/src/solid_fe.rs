@@ -257,7 +257,7 @@ fn summarize(run: &ImpactRun, ice: &IceModel, wall: f64) -> SolidFeSummary {
     let mut peak: Option<(f64, f64)> = None;
     for k in 0..run.samples.len() {
         if let Some(m) = window_mean(run, k, w) {
-            if peak.map_or(true, |p| m > p.0) {
+            if peak.is_none_or(|p| m > p.0) {
                 peak = Some((m, run.samples[k].time - 0.5 * w as f64 * c.dt_out));
             }
         }

@@ -521,7 +521,7 @@ impl Execution {
 
     /// Is slave `s` due to step at tick `n`?
     pub(crate) fn due(&self, s: usize, n: u64) -> bool {
-        n % self.slaves[s].multiple == 0
+        n.is_multiple_of(self.slaves[s].multiple)
     }
 
     /// Set every connected input of slave `s` from the buffers.

@@ -250,7 +250,7 @@ impl Observer for CsvObserver {
     }
 
     fn observe(&mut self, exec: &Execution) -> Result<()> {
-        if exec.ticks() % self.interval_ticks != 0 {
+        if !exec.ticks().is_multiple_of(self.interval_ticks) {
             return Ok(());
         }
         if self.out.is_none() {

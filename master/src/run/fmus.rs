@@ -87,7 +87,7 @@ fn user_target(dir: &Path, scenario: &Scenario, opts: &RunOptions) -> Result<Sys
     let dest = dir.join("target.fmu");
     if opts.fmus_from.is_some() {
         let same = std::fs::read(user).ok().zip(std::fs::read(&dest).ok());
-        if !same.is_some_and(|(a, b)| a == b) {
+        if same.is_none_or(|(a, b)| a != b) {
             return Err(Error::fmu(
                 &dest,
                 format!(
