@@ -24,6 +24,7 @@
 //! nodes 0-3 are the face zeta = -1 counter-clockwise seen from zeta = +1,
 //! nodes 4-7 the face zeta = +1 in the same order.
 
+use crate::lanes::{Real, F4};
 use crate::material::{Material, Sym};
 
 /// Natural coordinates of the nodes.
@@ -115,7 +116,7 @@ pub struct HexGeometry {
     pub z_centroid: f64,
 }
 
-fn det3(j: &[[f64; 3]; 3]) -> f64 {
+fn det3<T: Real>(j: &[[T; 3]; 3]) -> T {
     j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
         - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
         + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0])
@@ -304,25 +305,16 @@ impl ElementEval {
 
 /// `sym(H)` of a displacement gradient, in [`Sym`] order `[xx, yy, zz, xy, yz, zx]`.
 #[inline(always)]
-pub fn small_strain(h: &[[f64; 3]; 3]) -> Sym {
+pub fn small_strain<T: Real>(h: &[[T; 3]; 3]) -> [T; 6] {
+    let half = T::splat(0.5);
     [
         h[0][0],
         h[1][1],
         h[2][2],
-        0.5 * (h[0][1] + h[1][0]),
-        0.5 * (h[1][2] + h[2][1]),
-        0.5 * (h[2][0] + h[0][2]),
+        half * (h[0][1] + h[1][0]),
+        half * (h[1][2] + h[2][1]),
+        half * (h[2][0] + h[0][2]),
     ]
-}
-
-#[inline(always)]
-fn dot8(a: &[f64; 8], b: &[f64; 8]) -> f64 {
-    // pairwise order, the same on every call (vectorises as 2/4-wide lanes)
-    let s0 = a[0] * b[0] + a[4] * b[4];
-    let s1 = a[1] * b[1] + a[5] * b[5];
-    let s2 = a[2] * b[2] + a[6] * b[6];
-    let s3 = a[3] * b[3] + a[7] * b[7];
-    (s0 + s2) + (s1 + s3)
 }
 
 /// Internal (resisting) nodal forces of one element. Displacements and
@@ -346,14 +338,7 @@ pub fn internal_forces<M: Material>(
 ) -> ElementEval {
     let kh = 0.125 * k_hg;
     internal_forces_with(g, mat, state, u, f, |_, q, kq| {
-        let mut qq = 0.0;
-        for al in 0..4 {
-            for i in 0..3 {
-                kq[al][i] = kh * q[al][i];
-                qq += q[al][i] * q[al][i];
-            }
-        }
-        (0.5 * k_hg * qq, 0.0)
+        elastic_hourglass(k_hg, kh, q, kq)
     })
 }
 
@@ -451,21 +436,12 @@ pub fn internal_forces_weighted<M: Material>(
 /// element displacements `u` (as in the kernel).
 #[inline(always)]
 fn hourglass_displacements(g: &HexGeometry, u: &[[f64; 8]; 3]) -> [f64; 12] {
-    let mut h = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            h[i][j] = dot8(&u[i], &g.b[j]);
-        }
-    }
-    let mut q = [0.0; 12];
+    let (_, q) = kinematics(&g.b, &g.hx, u);
+    let mut flat = [0.0; 12];
     for al in 0..4 {
-        for i in 0..3 {
-            q[3 * al + i] = 0.125
-                * (dot8(&HG[al], &u[i])
-                    - (g.hx[al][0] * h[i][0] + g.hx[al][1] * h[i][1] + g.hx[al][2] * h[i][2]));
-        }
+        flat[3 * al..3 * al + 3].copy_from_slice(&q[al]);
     }
-    q
+    flat
 }
 
 /// The element kernel with the hourglass law `hg(state, q, kq) -> (energy,
@@ -481,13 +457,279 @@ fn internal_forces_with<M: Material>(
     f: &mut [f64; 24],
     hg: impl Fn(&M::State, &[[f64; 3]; 4], &mut [[f64; 3]; 4]) -> (f64, f64),
 ) -> ElementEval {
-    let mut h = [[0.0; 3]; 3];
+    let (h, q) = kinematics(&g.b, &g.hx, u);
+    let (s, kq, r) = material_point(g.volume, mat, state, &h, &q, hg);
+    let mut fo = [[0.0; 8]; 3];
+    nodal_forces(&g.b, &g.hx, g.volume, &s, &kq, &mut fo);
     for i in 0..3 {
-        for j in 0..3 {
-            h[i][j] = dot8(&u[i], &g.b[j]);
+        f[8 * i..8 * i + 8].copy_from_slice(&fo[i]);
+    }
+    r
+}
+
+/// [`internal_forces`] of four elements at once, one per lane of [`F4`]
+/// (`u[i][I]` holds component `i` of node `I` of the four elements): the
+/// kinematics and the nodal forces run lane-wise, the material and the
+/// hourglass law element by element; every element gets the same bits as
+/// from [`internal_forces`]. The forces come back in the same lane layout.
+#[inline(always)]
+pub fn internal_forces4<M: Material>(
+    g: [&HexGeometry; 4],
+    k_hg: [f64; 4],
+    mat: [&M; 4],
+    state: &mut [M::State],
+    u: &[[F4; 8]; 3],
+    f: &mut [[F4; 8]; 3],
+) -> [ElementEval; 4] {
+    let mut b = [[F4::splat(0.0); 8]; 3];
+    for i in 0..3 {
+        for a in 0..8 {
+            b[i][a] = F4([g[0].b[i][a], g[1].b[i][a], g[2].b[i][a], g[3].b[i][a]]);
         }
     }
-    let eps = small_strain(&h);
+    let mut hx = [[F4::splat(0.0); 3]; 4];
+    for al in 0..4 {
+        for j in 0..3 {
+            hx[al][j] = F4([
+                g[0].hx[al][j],
+                g[1].hx[al][j],
+                g[2].hx[al][j],
+                g[3].hx[al][j],
+            ]);
+        }
+    }
+    let vol = F4([g[0].volume, g[1].volume, g[2].volume, g[3].volume]);
+    let (h4, q4) = kinematics(&b, &hx, u);
+    if let Some(r) = lanewise_material_point(g, k_hg, mat, state, &h4, &q4, vol) {
+        let (s4, kq4, out) = r;
+        nodal_forces(&b, &hx, vol, &s4, &kq4, f);
+        return out;
+    }
+    let mut s4 = [F4::splat(0.0); 6];
+    let mut kq4 = [[F4::splat(0.0); 3]; 4];
+    let mut out = [ElementEval {
+        strain_energy: 0.0,
+        hourglass_energy: 0.0,
+        jacobian_ratio: 0.0,
+        eroded: false,
+    }; 4];
+    for l in 0..4 {
+        let mut h = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                h[i][j] = h4[i][j].0[l];
+            }
+        }
+        let mut q = [[0.0; 3]; 4];
+        for al in 0..4 {
+            for i in 0..3 {
+                q[al][i] = q4[al][i].0[l];
+            }
+        }
+        let kh = 0.125 * k_hg[l];
+        let (s, kq, r) = material_point(g[l].volume, mat[l], &mut state[l], &h, &q, |_, q, kq| {
+            elastic_hourglass(k_hg[l], kh, q, kq)
+        });
+        for c in 0..6 {
+            s4[c].0[l] = s[c];
+        }
+        for al in 0..4 {
+            for i in 0..3 {
+                kq4[al][i].0[l] = kq[al][i];
+            }
+        }
+        out[l] = r;
+    }
+    nodal_forces(&b, &hx, vol, &s4, &kq4, f);
+    out
+}
+
+/// The material point of four elements in lanes, when their material is
+/// one and has a lane-wise stress ([`Material::stress4`]) and none of them
+/// erodes; `None` otherwise (the caller then goes element by element).
+/// The same operations as [`material_point`] with [`elastic_hourglass`],
+/// lane by lane.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn lanewise_material_point<M: Material>(
+    g: [&HexGeometry; 4],
+    k_hg: [f64; 4],
+    mat: [&M; 4],
+    state: &mut [M::State],
+    h: &[[F4; 3]; 3],
+    q: &[[F4; 3]; 4],
+    v: F4,
+) -> Option<([F4; 6], [[F4; 3]; 4], [ElementEval; 4])> {
+    if !(1..4).all(|l| std::ptr::eq(mat[l], mat[0])) {
+        return None;
+    }
+    let eps = small_strain(h);
+    let one = F4::splat(1.0);
+    let jr = det3(&[
+        [one + h[0][0], h[0][1], h[0][2]],
+        [h[1][0], one + h[1][1], h[1][2]],
+        [h[2][0], h[2][1], one + h[2][2]],
+    ]);
+    for l in 0..4 {
+        if mat[l].erode_at(&mut state[l], jr.0[l]) {
+            return None;
+        }
+    }
+    let s = mat[0].stress4(&eps)?;
+    let kh = F4([
+        0.125 * k_hg[0],
+        0.125 * k_hg[1],
+        0.125 * k_hg[2],
+        0.125 * k_hg[3],
+    ]);
+    let mut kq = [[F4::splat(0.0); 3]; 4];
+    let mut qq = F4::splat(0.0);
+    for al in 0..4 {
+        for i in 0..3 {
+            kq[al][i] = kh * q[al][i];
+            qq = qq + q[al][i] * q[al][i];
+        }
+    }
+    let hourglass_energy = F4::splat(0.5) * F4(k_hg) * qq;
+    let se = F4::splat(0.5)
+        * v
+        * (s[0] * eps[0]
+            + s[1] * eps[1]
+            + s[2] * eps[2]
+            + F4::splat(2.0) * (s[3] * eps[3] + s[4] * eps[4] + s[5] * eps[5]));
+    let _ = g;
+    let mut out = [ElementEval {
+        strain_energy: 0.0,
+        hourglass_energy: 0.0,
+        jacobian_ratio: 0.0,
+        eroded: false,
+    }; 4];
+    for l in 0..4 {
+        out[l] = ElementEval {
+            strain_energy: se.0[l],
+            hourglass_energy: hourglass_energy.0[l],
+            jacobian_ratio: jr.0[l],
+            eroded: false,
+        };
+    }
+    Some((s, kq, out))
+}
+
+/// [`internal_forces4`] compiled for AVX2 (same results bit for bit: the
+/// lanes are IEEE operations, no fused multiply-add).
+///
+/// # Safety
+/// The CPU must have AVX2 ([`avx2`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+pub unsafe fn internal_forces4_avx2<M: Material>(
+    g: [&HexGeometry; 4],
+    k_hg: [f64; 4],
+    mat: [&M; 4],
+    state: &mut [M::State],
+    u: &[[F4; 8]; 3],
+    f: &mut [[F4; 8]; 3],
+) -> [ElementEval; 4] {
+    internal_forces4(g, k_hg, mat, state, u, f)
+}
+
+/// Elsewhere than x86-64: [`internal_forces4`] (never called: [`avx2`]
+/// is false).
+///
+/// # Safety
+/// None needed; `unsafe` only to match the x86-64 signature.
+#[cfg(not(target_arch = "x86_64"))]
+pub unsafe fn internal_forces4_avx2<M: Material>(
+    g: [&HexGeometry; 4],
+    k_hg: [f64; 4],
+    mat: [&M; 4],
+    state: &mut [M::State],
+    u: &[[F4; 8]; 3],
+    f: &mut [[F4; 8]; 3],
+) -> [ElementEval; 4] {
+    internal_forces4(g, k_hg, mat, state, u, f)
+}
+
+/// Whether [`internal_forces4_avx2`] may be called on this CPU.
+pub fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// The stiffness-form hourglass law of [`internal_forces`]: `kq = k q / 8`
+/// (`kh = k / 8`), energy `k q.q / 2`.
+#[inline(always)]
+fn elastic_hourglass(k_hg: f64, kh: f64, q: &[[f64; 3]; 4], kq: &mut [[f64; 3]; 4]) -> (f64, f64) {
+    let mut qq = 0.0;
+    for al in 0..4 {
+        for i in 0..3 {
+            kq[al][i] = kh * q[al][i];
+            qq += q[al][i] * q[al][i];
+        }
+    }
+    (0.5 * k_hg * qq, 0.0)
+}
+
+/// `a . b` in a fixed pairwise order (the same on every call).
+#[inline(always)]
+fn dot8<T: Real>(a: &[T; 8], b: &[T; 8]) -> T {
+    let s0 = a[0] * b[0] + a[4] * b[4];
+    let s1 = a[1] * b[1] + a[5] * b[5];
+    let s2 = a[2] * b[2] + a[6] * b[6];
+    let s3 = a[3] * b[3] + a[7] * b[7];
+    (s0 + s2) + (s1 + s3)
+}
+
+/// Displacement gradient `H_ij = u_iI B_jI` and the hourglass modes
+/// through the base vectors (FB81 eq. 32 expanded): `q_ai = gamma_aI u_iI
+/// = (h_a . u_i - hx_aj H_ij) / 8`.
+#[inline(always)]
+fn kinematics<T: Real>(
+    b: &[[T; 8]; 3],
+    hx: &[[T; 3]; 4],
+    u: &[[T; 8]; 3],
+) -> ([[T; 3]; 3], [[T; 3]; 4]) {
+    let z = T::splat(0.0);
+    let mut h = [[z; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            h[i][j] = dot8(&u[i], &b[j]);
+        }
+    }
+    let mut q = [[z; 3]; 4];
+    for al in 0..4 {
+        let mut hg = [z; 8];
+        for a in 0..8 {
+            hg[a] = T::splat(HG[al][a]);
+        }
+        for i in 0..3 {
+            q[al][i] = T::splat(0.125)
+                * (dot8(&hg, &u[i])
+                    - (hx[al][0] * h[i][0] + hx[al][1] * h[i][1] + hx[al][2] * h[i][2]));
+        }
+    }
+    (h, q)
+}
+
+/// The element's material point: small strain, volume ratio, erosion,
+/// stress, hourglass law (see [`internal_forces_with`]) and strain energy
+/// `V sigma:eps / 2`.
+#[inline(always)]
+fn material_point<M: Material>(
+    v: f64,
+    mat: &M,
+    state: &mut M::State,
+    h: &[[f64; 3]; 3],
+    q: &[[f64; 3]; 4],
+    hg: impl Fn(&M::State, &[[f64; 3]; 4], &mut [[f64; 3]; 4]) -> (f64, f64),
+) -> (Sym, [[f64; 3]; 4], ElementEval) {
+    let eps = small_strain(h);
     let jr = det3(&[
         [1.0 + h[0][0], h[0][1], h[0][2]],
         [h[1][0], 1.0 + h[1][1], h[1][2]],
@@ -495,24 +737,42 @@ fn internal_forces_with<M: Material>(
     ]);
     let eroded = mat.erode_at(state, jr);
     let s = mat.stress(&eps, state);
-    let v = g.volume;
-    // Hourglass modes through the base vectors (FB81 eq. 32 expanded):
-    // q_ai = gamma_aI u_iI = (h_a . u_i - hx_aj H_ij) / 8, and the forces
-    // k gamma_aI q_ai = (k/8) (h_aI q_ai - B_jI hx_aj q_ai), whose second
-    // part joins the stress term. Same operator, fewer operations.
-    let mut q = [[0.0; 3]; 4];
-    for al in 0..4 {
-        for i in 0..3 {
-            q[al][i] = 0.125
-                * (dot8(&HG[al], &u[i])
-                    - (g.hx[al][0] * h[i][0] + g.hx[al][1] * h[i][1] + g.hx[al][2] * h[i][2]));
-        }
-    }
     let mut kq = [[0.0; 3]; 4];
-    let (hourglass_energy, released) = hg(state, &q, &mut kq);
+    let (hourglass_energy, released) = hg(state, q, &mut kq);
     if released != 0.0 {
         mat.add_dissipated(state, released / v);
     }
+    let se = 0.5
+        * v
+        * (s[0] * eps[0]
+            + s[1] * eps[1]
+            + s[2] * eps[2]
+            + 2.0 * (s[3] * eps[3] + s[4] * eps[4] + s[5] * eps[5]));
+    (
+        s,
+        kq,
+        ElementEval {
+            strain_energy: se,
+            hourglass_energy,
+            jacobian_ratio: jr,
+            eroded,
+        },
+    )
+}
+
+/// Nodal forces `f_iI = V sigma_ij B_jI + k gamma_aI q_ai` with the
+/// hourglass forces `k gamma_aI q_ai = (k/8) (h_aI q_ai - B_jI hx_aj
+/// q_ai)`, whose second part joins the stress term (`kq` = `k q / 8`).
+/// Same operator as FB81 eqs. 33-35, fewer operations.
+#[inline(always)]
+fn nodal_forces<T: Real>(
+    b: &[[T; 8]; 3],
+    hx: &[[T; 3]; 4],
+    v: T,
+    s: &[T; 6],
+    kq: &[[T; 3]; 4],
+    f: &mut [[T; 8]; 3],
+) {
     // V sigma (full 3x3) minus the hourglass part along B
     let mut sv = [
         [v * s[0], v * s[3], v * s[5]],
@@ -521,35 +781,29 @@ fn internal_forces_with<M: Material>(
     ];
     for i in 0..3 {
         for j in 0..3 {
-            sv[i][j] -= kq[0][i] * g.hx[0][j]
-                + kq[1][i] * g.hx[1][j]
-                + kq[2][i] * g.hx[2][j]
-                + kq[3][i] * g.hx[3][j];
+            sv[i][j] = sv[i][j]
+                - (kq[0][i] * hx[0][j]
+                    + kq[1][i] * hx[1][j]
+                    + kq[2][i] * hx[2][j]
+                    + kq[3][i] * hx[3][j]);
+        }
+    }
+    let mut hg = [[T::splat(0.0); 8]; 4];
+    for al in 0..4 {
+        for a in 0..8 {
+            hg[al][a] = T::splat(HG[al][a]);
         }
     }
     for i in 0..3 {
-        let out: &mut [f64] = &mut f[8 * i..8 * i + 8];
         for a in 0..8 {
-            out[a] = sv[i][0] * g.b[0][a]
-                + sv[i][1] * g.b[1][a]
-                + sv[i][2] * g.b[2][a]
-                + kq[0][i] * HG[0][a]
-                + kq[1][i] * HG[1][a]
-                + kq[2][i] * HG[2][a]
-                + kq[3][i] * HG[3][a];
+            f[i][a] = sv[i][0] * b[0][a]
+                + sv[i][1] * b[1][a]
+                + sv[i][2] * b[2][a]
+                + kq[0][i] * hg[0][a]
+                + kq[1][i] * hg[1][a]
+                + kq[2][i] * hg[2][a]
+                + kq[3][i] * hg[3][a];
         }
-    }
-    let se = 0.5
-        * v
-        * (s[0] * eps[0]
-            + s[1] * eps[1]
-            + s[2] * eps[2]
-            + 2.0 * (s[3] * eps[3] + s[4] * eps[4] + s[5] * eps[5]));
-    ElementEval {
-        strain_energy: se,
-        hourglass_energy,
-        jacobian_ratio: jr,
-        eroded,
     }
 }
 
@@ -563,6 +817,88 @@ mod tests {
             x[i] = [0.5 * h * c[0], 0.5 * h * c[1], 0.5 * h * c[2]];
         }
         x
+    }
+
+    /// Four distorted elements with displacements of every kind (strain,
+    /// rotation, hourglass modes): the lane kernel gives each the bits of
+    /// the one-element kernel, for a material with a lane-wise stress
+    /// (`PreparedElastic`) and one without (`LinearElastic`: element by
+    /// element inside the lanes), portable and, where the CPU has it, AVX2.
+    #[test]
+    fn four_lanes_give_the_bits_of_one_element_at_a_time() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut geos = Vec::new();
+        let mut us = [[[0.0; 8]; 3]; 4];
+        for (l, ul) in us.iter_mut().enumerate() {
+            let h = 0.004 + 0.001 * l as f64;
+            let mut x = cube(h);
+            for p in x.iter_mut() {
+                for c in p.iter_mut() {
+                    *c += 0.1 * h * rnd();
+                }
+            }
+            geos.push(HexGeometry::new(&x).unwrap());
+            for ui in ul.iter_mut() {
+                for a in ui.iter_mut() {
+                    *a = 1e-5 * rnd();
+                }
+            }
+        }
+        let g4 = [&geos[0], &geos[1], &geos[2], &geos[3]];
+        let k4 = [1.0e7, 2.0e7, 3.0e7, 4.0e7];
+        let mut u4 = [[F4::splat(0.0); 8]; 3];
+        for i in 0..3 {
+            for a in 0..8 {
+                u4[i][a] = F4([us[0][i][a], us[1][i][a], us[2][i][a], us[3][i][a]]);
+            }
+        }
+        fn check<M: Material<State = ()>>(
+            mat: &M,
+            g4: [&HexGeometry; 4],
+            k4: [f64; 4],
+            us: &[[[f64; 8]; 3]; 4],
+            u4: &[[F4; 8]; 3],
+        ) {
+            let mut f4 = [[F4::splat(0.0); 8]; 3];
+            let r4 = internal_forces4(g4, k4, [mat; 4], &mut [(); 4], u4, &mut f4);
+            let mut f4v = [[F4::splat(0.0); 8]; 3];
+            let r4v = if avx2() {
+                // SAFETY: the CPU has AVX2
+                unsafe { internal_forces4_avx2(g4, k4, [mat; 4], &mut [(); 4], u4, &mut f4v) }
+            } else {
+                internal_forces4(g4, k4, [mat; 4], &mut [(); 4], u4, &mut f4v)
+            };
+            for l in 0..4 {
+                let mut f = [0.0; 24];
+                let r = internal_forces(g4[l], k4[l], mat, &mut (), &us[l], &mut f);
+                assert_eq!(r, r4[l], "lane {l}");
+                assert_eq!(r, r4v[l], "lane {l} (AVX2)");
+                assert!(r.strain_energy > 0.0 && r.hourglass_energy > 0.0);
+                for i in 0..3 {
+                    for a in 0..8 {
+                        assert_eq!(
+                            f[8 * i + a].to_bits(),
+                            f4[i][a].0[l].to_bits(),
+                            "lane {l} f[{i}][{a}]"
+                        );
+                        assert_eq!(
+                            f[8 * i + a].to_bits(),
+                            f4v[i][a].0[l].to_bits(),
+                            "lane {l} f[{i}][{a}] (AVX2)"
+                        );
+                    }
+                }
+            }
+        }
+        let al = crate::material::LinearElastic::ALUMINIUM;
+        check(&al.prepare(), g4, k4, &us, &u4);
+        check(&al, g4, k4, &us, &u4);
     }
 
     #[test]

@@ -40,6 +40,7 @@ pub mod error;
 pub mod hex8;
 pub mod hourglass;
 pub mod impact;
+pub mod lanes;
 pub mod material;
 pub mod mesh;
 pub mod solver;

@@ -8,6 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{FeError, Result};
+use crate::lanes::{Real, F4};
 pub use materials::Sym;
 
 /// A material law for the one-point element (small strain, total form).
@@ -27,6 +28,14 @@ pub trait Material: Send + Sync {
     /// `state` from the strain; the solver calls this once per step and
     /// element, and keeps the state between steps.
     fn stress(&self, strain: &Sym, state: &mut Self::State) -> Sym;
+    /// Stress of four elements at once, lane `l` the strain of element `l`,
+    /// for a material without history: the same IEEE operations as
+    /// [`Material::stress`] in each lane, so that an element gets the same
+    /// bits either way. `None` (the default) makes the element kernel call
+    /// [`Material::stress`] element by element.
+    fn stress4(&self, _strain: &[F4; 6]) -> Option<[F4; 6]> {
+        None
+    }
     /// Energy dissipated so far by the history (J/m^3), for the energy
     /// balance; zero for a material without history.
     fn dissipated(&self, _state: &Self::State) -> f64 {
@@ -157,12 +166,12 @@ impl LinearElastic {
     }
 }
 
-impl Material for PreparedElastic {
-    type State = ();
+impl PreparedElastic {
+    /// `sigma = lambda tr(eps) I + 2 G eps` in any [`Real`].
     #[inline(always)]
-    fn stress(&self, e: &Sym, _: &mut ()) -> Sym {
-        let p = self.lambda * (e[0] + e[1] + e[2]);
-        let g2 = self.two_g;
+    fn hooke<T: Real>(&self, e: &[T; 6]) -> [T; 6] {
+        let p = T::splat(self.lambda) * (e[0] + e[1] + e[2]);
+        let g2 = T::splat(self.two_g);
         [
             p + g2 * e[0],
             p + g2 * e[1],
@@ -171,6 +180,18 @@ impl Material for PreparedElastic {
             g2 * e[4],
             g2 * e[5],
         ]
+    }
+}
+
+impl Material for PreparedElastic {
+    type State = ();
+    #[inline(always)]
+    fn stress(&self, e: &Sym, _: &mut ()) -> Sym {
+        self.hooke(e)
+    }
+    #[inline(always)]
+    fn stress4(&self, e: &[F4; 6]) -> Option<[F4; 6]> {
+        Some(self.hooke(e))
     }
     fn density(&self) -> f64 {
         self.rho

@@ -45,8 +45,12 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{FeError, Result};
-use crate::hex8::{internal_forces, internal_forces_matrix, internal_forces_weighted, HexGeometry};
+use crate::hex8::{
+    internal_forces, internal_forces4, internal_forces4_avx2, internal_forces_matrix,
+    internal_forces_weighted, HexGeometry,
+};
 use crate::hourglass::HgMatrix;
+use crate::lanes::F4;
 use crate::material::Material;
 use crate::mesh::{Layers, Mesh};
 
@@ -494,6 +498,7 @@ impl<M: Material> ExplicitSolid<M> {
         let ncls = self.ncls;
         let els = &self.mesh.elements;
         let cls = &self.mesh.class;
+        let avx2 = crate::hex8::avx2();
         for parity in 0..2 {
             let (_, fr) = self.f_int.split_at_mut(parity * s3);
             let (_, er) = self.elen.split_at_mut(parity * q);
@@ -509,7 +514,51 @@ impl<M: Material> ExplicitSolid<M> {
                     let base = layer * l.nodes_per_layer;
                     let mut good = true;
                     let mut f = [0.0; 24];
-                    for k in 0..q {
+                    let mut k = 0;
+                    while k < q {
+                        // four elements at a time in lanes where the
+                        // hourglass law is the scalar one (the bar): the
+                        // same bits as one at a time, added in the same order
+                        if kmat.is_none() && k + 4 <= q {
+                            let e0 = layer * q + k;
+                            let conns = [&els[e0], &els[e0 + 1], &els[e0 + 2], &els[e0 + 3]];
+                            let ue = gather_u4(u, conns);
+                            let mut g4 = [&geo[0]; 4];
+                            let mut k4 = [0.0; 4];
+                            let mut m4 = [&mats[0]; 4];
+                            for l in 0..4 {
+                                let e = e0 + l;
+                                let cl = cls[e] as usize;
+                                let m = if mat_of.is_empty() {
+                                    0
+                                } else {
+                                    mat_of[e] as usize
+                                };
+                                g4[l] = &geo[cl];
+                                k4[l] = khg[m * ncls + cl];
+                                m4[l] = &mats[m];
+                            }
+                            let mut f4 = [[F4::default(); 8]; 3];
+                            let st = &mut sc[k..k + 4];
+                            let r = if avx2 {
+                                // SAFETY: `avx2` is true only if the CPU has AVX2
+                                unsafe { internal_forces4_avx2(g4, k4, m4, st, &ue, &mut f4) }
+                            } else {
+                                internal_forces4(g4, k4, m4, st, &ue, &mut f4)
+                            };
+                            for l in 0..4 {
+                                ec[k + l] = [r[l].strain_energy, r[l].hourglass_energy];
+                                good &= r[l].is_sound();
+                                for a in 0..8 {
+                                    let o = 3 * (conns[l][a] as usize - base);
+                                    fc[o] += f4[0][a].0[l];
+                                    fc[o + 1] += f4[1][a].0[l];
+                                    fc[o + 2] += f4[2][a].0[l];
+                                }
+                            }
+                            k += 4;
+                            continue;
+                        }
                         let e = layer * q + k;
                         let conn = &els[e];
                         let ue = gather_u(u, conn);
@@ -555,6 +604,7 @@ impl<M: Material> ExplicitSolid<M> {
                             fc[o + 1] += f[8 + a];
                             fc[o + 2] += f[16 + a];
                         }
+                        k += 1;
                     }
                     if !good {
                         ok.store(false, Ordering::Relaxed);
@@ -946,6 +996,25 @@ fn gather_u(u: &[f64], conn: &[u32; 8]) -> [[f64; 8]; 3] {
         ue[0][a] = u[n];
         ue[1][a] = u[n + 1];
         ue[2][a] = u[n + 2];
+    }
+    ue
+}
+
+/// The nodal displacements of four elements, one per lane (see
+/// `hex8::internal_forces4`).
+#[inline(always)]
+fn gather_u4(u: &[f64], conn: [&[u32; 8]; 4]) -> [[F4; 8]; 3] {
+    let mut ue = [[F4::default(); 8]; 3];
+    for a in 0..8 {
+        let n = [
+            3 * conn[0][a] as usize,
+            3 * conn[1][a] as usize,
+            3 * conn[2][a] as usize,
+            3 * conn[3][a] as usize,
+        ];
+        for (i, ui) in ue.iter_mut().enumerate() {
+            ui[a] = F4([u[n[0] + i], u[n[1] + i], u[n[2] + i], u[n[3] + i]]);
+        }
     }
     ue
 }
