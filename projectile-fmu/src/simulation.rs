@@ -924,6 +924,18 @@ impl Simulation {
         self.sphere_centre
     }
 
+    /// Time at which the lowest point of the filled sphere
+    /// ([`Self::sphere_centre`]) reaches the target plane `z = 0` at the
+    /// initial normal speed `v cos(impact angle)` (s): the time origin of
+    /// the continuum's contact, `s0 / v` after the lowest particle's skin
+    /// touches at gap 0 (docs/solid-phase.md section 12); 0 if the sphere
+    /// starts on or below the plane; `None` for [`Self::with_particles`].
+    pub fn sphere_contact_time(&self) -> Option<f64> {
+        let c = self.sphere_centre?;
+        let vn = -self.cfg.velocity_vector()[2];
+        Some((c[2] - 0.5 * self.cfg.diameter).max(0.0) / vn)
+    }
+
     /// Number of owned (modelled) particles; [`Particles::len`] counts the
     /// ghosts too.
     pub fn n_owned(&self) -> usize {

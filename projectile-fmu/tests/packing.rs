@@ -175,3 +175,37 @@ fn sphere_centre_is_the_centre_of_the_filled_sphere() {
         }
     }
 }
+
+/// The sphere's contact time is the distance of its lowest point from the
+/// target plane over the normal speed, whatever the impact angle: at gap 1
+/// mm and 30 degrees, `(z_c - R) / (v cos 30)`, later than the lowest
+/// skin's `gap / (v cos 30)` for a lattice; 0 for a sphere that starts on
+/// the plane.
+#[test]
+fn sphere_contact_time_is_the_lowest_point_over_the_normal_speed() {
+    let r = 0.5 * D;
+    let cfg = SimConfig {
+        gap: 1e-3,
+        impact_angle_deg: 30.0,
+        ..SimConfig::default()
+    };
+    let sim = Simulation::new(cfg.clone()).unwrap();
+    let c = sim.sphere_centre().unwrap();
+    let vn = cfg.velocity * 30f64.to_radians().cos();
+    let t = sim.sphere_contact_time().unwrap();
+    assert!((t - (c[2] - r) / vn).abs() < 1e-15, "{t} s");
+    assert!(
+        t > cfg.gap / vn,
+        "{t} s: the lattice's sphere starts above the skin"
+    );
+    let touching = Simulation::new(SimConfig {
+        gap: 0.0,
+        lattice: LatticeOrientation::Relaxed,
+        ..SimConfig::default()
+    })
+    .unwrap();
+    let s0 = touching.sphere_centre().unwrap()[2] - r;
+    let t0 = touching.sphere_contact_time().unwrap();
+    assert_eq!(t0, s0.max(0.0) / SimConfig::default().velocity);
+    assert!(t0 < 0.05 * DX / SimConfig::default().velocity);
+}

@@ -79,12 +79,9 @@ fn sph(spacing: f64) -> (Vec<(f64, f64)>, f64, usize) {
         gap: 0.0,
         ..SimConfig::default()
     };
-    let r = 0.5 * cfg.diameter;
-    let v = cfg.velocity;
     let mut sim = Simulation::new(cfg).unwrap();
     let n = sim.particles.len();
-    let s0 = sim.sphere_centre().unwrap()[2] - r;
-    let t0 = s0.max(0.0) / v;
+    let t0 = sim.sphere_contact_time().unwrap();
     let mut out = Vec::new();
     let h = 0.1e-6;
     let mut f = Vec::new();
@@ -202,11 +199,10 @@ fn measure_sph() {
         ..SimConfig::default()
     };
     let t0 = std::time::Instant::now();
-    let (rad_s, v) = (0.5 * cfg.diameter, cfg.velocity);
     let mut sim = Simulation::new(cfg).unwrap();
     // the sphere's contact: its lowest point reaches the wall s0 / v after
     // the lowest particle's skin (docs/solid-phase.md section 12)
-    let t_sphere = (sim.sphere_centre().unwrap()[2] - rad_s).max(0.0) / v;
+    let t_sphere = sim.sphere_contact_time().unwrap();
     let mut failed_t = Vec::new();
     // owned particles (the quarter's Particles::len counts its mirror ghosts)
     let n = sim.n_owned();
