@@ -500,7 +500,7 @@ pub fn internal_forces4<M: Material>(
     }
     let vol = F4([g[0].volume, g[1].volume, g[2].volume, g[3].volume]);
     let (h4, q4) = kinematics(&b, &hx, u);
-    if let Some(r) = lanewise_material_point(g, k_hg, mat, state, &h4, &q4, vol) {
+    if let Some(r) = lanewise_material_point(k_hg, mat, state, &h4, &q4, vol) {
         let (s4, kq4, out) = r;
         nodal_forces(&b, &hx, vol, &s4, &kq4, f);
         return out;
@@ -552,7 +552,6 @@ pub fn internal_forces4<M: Material>(
 #[inline(always)]
 #[allow(clippy::type_complexity)]
 fn lanewise_material_point<M: Material>(
-    g: [&HexGeometry; 4],
     k_hg: [f64; 4],
     mat: [&M; 4],
     state: &mut [M::State],
@@ -597,7 +596,6 @@ fn lanewise_material_point<M: Material>(
             + s[1] * eps[1]
             + s[2] * eps[2]
             + F4::splat(2.0) * (s[3] * eps[3] + s[4] * eps[4] + s[5] * eps[5]));
-    let _ = g;
     let mut out = [ElementEval {
         strain_energy: 0.0,
         hourglass_energy: 0.0,
@@ -619,26 +617,9 @@ fn lanewise_material_point<M: Material>(
 /// lanes are IEEE operations, no fused multiply-add).
 ///
 /// # Safety
-/// The CPU must have AVX2 ([`avx2`]).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-pub unsafe fn internal_forces4_avx2<M: Material>(
-    g: [&HexGeometry; 4],
-    k_hg: [f64; 4],
-    mat: [&M; 4],
-    state: &mut [M::State],
-    u: &[[F4; 8]; 3],
-    f: &mut [[F4; 8]; 3],
-) -> [ElementEval; 4] {
-    internal_forces4(g, k_hg, mat, state, u, f)
-}
-
-/// Elsewhere than x86-64: [`internal_forces4`] (never called: [`avx2`]
-/// is false).
-///
-/// # Safety
-/// None needed; `unsafe` only to match the x86-64 signature.
-#[cfg(not(target_arch = "x86_64"))]
+/// The CPU must have AVX2 ([`avx2`]). (Elsewhere than x86-64 this is
+/// [`internal_forces4`] itself, and [`avx2`] is false.)
+#[cfg_attr(target_arch = "x86_64", target_feature(enable = "avx2"))]
 pub unsafe fn internal_forces4_avx2<M: Material>(
     g: [&HexGeometry; 4],
     k_hg: [f64; 4],
