@@ -280,7 +280,7 @@ impl HexGeometry {
 }
 
 /// What one element evaluation returns besides its nodal forces.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ElementEval {
     /// Strain energy `V sigma:eps / 2` (J).
     pub strain_energy: f64,
@@ -336,9 +336,8 @@ pub fn internal_forces<M: Material>(
     u: &[[f64; 8]; 3],
     f: &mut [f64; 24],
 ) -> ElementEval {
-    let kh = 0.125 * k_hg;
     internal_forces_with(g, mat, state, u, f, |_, q, kq| {
-        elastic_hourglass(k_hg, kh, q, kq)
+        elastic_hourglass(k_hg, q, kq)
     })
 }
 
@@ -507,12 +506,7 @@ pub fn internal_forces4<M: Material>(
     }
     let mut s4 = [F4::splat(0.0); 6];
     let mut kq4 = [[F4::splat(0.0); 3]; 4];
-    let mut out = [ElementEval {
-        strain_energy: 0.0,
-        hourglass_energy: 0.0,
-        jacobian_ratio: 0.0,
-        eroded: false,
-    }; 4];
+    let mut out = [ElementEval::default(); 4];
     for l in 0..4 {
         let mut h = [[0.0; 3]; 3];
         for i in 0..3 {
@@ -526,9 +520,8 @@ pub fn internal_forces4<M: Material>(
                 q[al][i] = q4[al][i].0[l];
             }
         }
-        let kh = 0.125 * k_hg[l];
         let (s, kq, r) = material_point(g[l].volume, mat[l], &mut state[l], &h, &q, |_, q, kq| {
-            elastic_hourglass(k_hg[l], kh, q, kq)
+            elastic_hourglass(k_hg[l], q, kq)
         });
         for c in 0..6 {
             s4[c].0[l] = s[c];
@@ -596,12 +589,7 @@ fn lanewise_material_point<M: Material>(
             + s[1] * eps[1]
             + s[2] * eps[2]
             + F4::splat(2.0) * (s[3] * eps[3] + s[4] * eps[4] + s[5] * eps[5]));
-    let mut out = [ElementEval {
-        strain_energy: 0.0,
-        hourglass_energy: 0.0,
-        jacobian_ratio: 0.0,
-        eroded: false,
-    }; 4];
+    let mut out = [ElementEval::default(); 4];
     for l in 0..4 {
         out[l] = ElementEval {
             strain_energy: se.0[l],
@@ -643,10 +631,11 @@ pub fn avx2() -> bool {
     }
 }
 
-/// The stiffness-form hourglass law of [`internal_forces`]: `kq = k q / 8`
-/// (`kh = k / 8`), energy `k q.q / 2`.
+/// The stiffness-form hourglass law of [`internal_forces`]: `kq = k q / 8`,
+/// energy `k q.q / 2`.
 #[inline(always)]
-fn elastic_hourglass(k_hg: f64, kh: f64, q: &[[f64; 3]; 4], kq: &mut [[f64; 3]; 4]) -> (f64, f64) {
+fn elastic_hourglass(k_hg: f64, q: &[[f64; 3]; 4], kq: &mut [[f64; 3]; 4]) -> (f64, f64) {
+    let kh = 0.125 * k_hg;
     let mut qq = 0.0;
     for al in 0..4 {
         for i in 0..3 {

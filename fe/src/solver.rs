@@ -459,11 +459,7 @@ impl<M: Material> ExplicitSolid<M> {
 
     #[inline]
     fn mat_index(&self, e: usize) -> usize {
-        if self.mat_of.is_empty() {
-            0
-        } else {
-            self.mat_of[e] as usize
-        }
+        material_of(&self.mat_of, e)
     }
 
     /// Internal nodal forces `f_int(u)` and element energies. Returns false
@@ -529,11 +525,7 @@ impl<M: Material> ExplicitSolid<M> {
                             for l in 0..4 {
                                 let e = e0 + l;
                                 let cl = cls[e] as usize;
-                                let m = if mat_of.is_empty() {
-                                    0
-                                } else {
-                                    mat_of[e] as usize
-                                };
+                                let m = material_of(mat_of, e);
                                 g4[l] = &geo[cl];
                                 k4[l] = khg[m * ncls + cl];
                                 m4[l] = &mats[m];
@@ -563,11 +555,7 @@ impl<M: Material> ExplicitSolid<M> {
                         let conn = &els[e];
                         let ue = gather_u(u, conn);
                         let cl = cls[e] as usize;
-                        let m = if mat_of.is_empty() {
-                            0
-                        } else {
-                            mat_of[e] as usize
-                        };
+                        let m = material_of(mat_of, e);
                         let r = match (kmat, kmat1) {
                             (None, _) => internal_forces(
                                 &geo[cl],
@@ -646,11 +634,7 @@ impl<M: Material> ExplicitSolid<M> {
                     let e = c * ELEM_CHUNK + k;
                     let ue = gather_u(u, &els[e]);
                     let cl = cls[e] as usize;
-                    let m = if mat_of.is_empty() {
-                        0
-                    } else {
-                        mat_of[e] as usize
-                    };
+                    let m = material_of(mat_of, e);
                     let f: &mut [f64; 24] = f.try_into().expect("chunks of 24");
                     let r = match (kmat, kmat1) {
                         (None, _) => {
@@ -998,6 +982,17 @@ fn gather_u(u: &[f64], conn: &[u32; 8]) -> [[f64; 8]; 3] {
         ue[2][a] = u[n + 2];
     }
     ue
+}
+
+/// Index of element `e`'s material: `mat_of[e]`, or 0 when every element
+/// has the one material (`mat_of` empty).
+#[inline(always)]
+fn material_of(mat_of: &[u16], e: usize) -> usize {
+    if mat_of.is_empty() {
+        0
+    } else {
+        mat_of[e] as usize
+    }
 }
 
 /// The nodal displacements of four elements, one per lane (see
