@@ -162,7 +162,8 @@ pub const QI_LAYUP: &str = "45,0,-45,90,90,-45,0,45";
 /// The simply supported square IM7/8552 [`QI_LAYUP`] panel of side `side`
 /// (m), plies of `t_ply` (m), `n x n` elements (the whole plate, or the
 /// quadrant if `quarter`), one element layer per ply, cohesive interfaces
-/// (Turon's strength reduction if `reduce`), ply damage if `damage`.
+/// (Turon's strength reduction if `reduce`), ply damage if `damage`: the
+/// [`cross_ply_params`] plate with this layup and these switches.
 pub fn qi_cohesive_params(
     t_ply: f64,
     side: f64,
@@ -172,22 +173,12 @@ pub fn qi_cohesive_params(
     damage: bool,
 ) -> PlateParams {
     PlateParams {
-        length_x_m: side,
-        length_y_m: side,
         ply_thickness_m: t_ply,
         layup_deg: QI_LAYUP.into(),
-        edges: Edges::SimplySupported,
-        ply: PlyMaterial::im7_8552(),
-        elements_x: n,
-        elements_y: n,
-        elements_per_ply: 1,
-        physical_hourglass: true,
-        hourglass_coefficient: 0.0,
-        dt_safety: 0.9,
         damage,
         quarter,
         cohesive: true,
         cohesive_strength_reduction: reduce,
-        ..PlateParams::default()
+        ..cross_ply_params(side, n)
     }
 }
