@@ -69,6 +69,58 @@ pub struct PairCache {
     pub j: Vec<u32>,
     /// `m_j F(r_ij)` per pair (kg/m^5).
     pub f: Vec<f64>,
+    /// The particles' fields pass A reads, packed (refreshed by every
+    /// [`rates`]; scratch, not part of the state).
+    #[serde(skip)]
+    pub rec: Vec<PairRecord>,
+}
+
+/// One particle's fields as pass A ([`rates`]) reads them from a
+/// neighbour, packed in one 64-byte cache line: `xm = [x, y, z, m]`, `vr =
+/// [vx, vy, vz, rho]`. Four neighbours' halves go into lanes with one
+/// 4 x 4 transpose each ([`Lanes::transpose4`]): a neighbour costs one
+/// cache line instead of one in each of the position, velocity, mass and
+/// density arrays, and no stores into block buffers. A flat array of
+/// plain records (GPU-friendly).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(64))]
+pub struct PairRecord {
+    /// Position (m) and mass (kg).
+    pub xm: [f64; 4],
+    /// Velocity (m/s) and density (kg/m^3).
+    pub vr: [f64; 4],
+}
+
+impl PairRecord {
+    /// The record of a particle.
+    #[inline(always)]
+    pub fn new(x: V3, v: V3, m: f64, rho: f64) -> Self {
+        PairRecord {
+            xm: [x[0], x[1], x[2], m],
+            vr: [v[0], v[1], v[2], rho],
+        }
+    }
+    /// Position.
+    #[inline(always)]
+    pub fn x(&self) -> V3 {
+        [self.xm[0], self.xm[1], self.xm[2]]
+    }
+    /// Velocity.
+    #[inline(always)]
+    pub fn v(&self) -> V3 {
+        [self.vr[0], self.vr[1], self.vr[2]]
+    }
+}
+
+/// Pack the records of all particles (`x.len()` of them, ghosts included)
+/// into `rec` (resized: grows once, then no allocation).
+pub fn pack_records(x: &[V3], v: &[V3], mass: &[f64], rho: &[f64], rec: &mut Vec<PairRecord>) {
+    let n = x.len();
+    rec.resize(n, PairRecord::default());
+    rec.par_iter_mut()
+        .zip(x.par_iter().zip(v.par_iter()))
+        .zip(mass.par_iter().zip(rho.par_iter()))
+        .for_each(|((r, (x, v)), (&m, &rho))| *r = PairRecord::new(*x, *v, m, rho));
 }
 
 impl PairCache {
@@ -105,7 +157,18 @@ const BLOCK: usize = 64;
 /// thread count) while the arithmetic runs in SIMD lanes.
 const LANES: usize = 4;
 
-/// Per-row body of [`rates`] (inlined into the SIMD-feature variants).
+/// Per-row body of [`rates`] (inlined into the SIMD-feature variants),
+/// over the packed records `rec` (see [`PairRecord`]); `diffusion`: the
+/// density diffusion's sum is wanted.
+///
+/// Per block of [`BLOCK`] neighbours: the support test of each (its `r^2`
+/// from the record's position), the indices of the pairs within the
+/// support compacted into `cj` without branches (the only store per
+/// candidate); then [`LANES`] compacted pairs at a time, their records
+/// transposed straight into lanes, the kernel gradient and the sums. The
+/// last group of a block is padded with a record of particle `i` itself of
+/// zero mass: `x_ij = 0`, `v_ji = 0`, `m_j = 0`, `rho_j = rho_i`, so it adds
+/// exactly zero (no 0/0).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn rates_row<K: Kernel, V: Lanes>(
@@ -113,108 +176,67 @@ fn rates_row<K: Kernel, V: Lanes>(
     h: f64,
     supp2: f64,
     corrected: bool,
+    diffusion: bool,
     i: usize,
-    x: &[V3],
-    v: &[V3],
-    mass: &[f64],
-    diffusion: Option<&[f64]>,
+    rec: &[PairRecord],
     row: &[u32],
     cj: &mut [u32],
     cf: &mut [f64],
 ) -> (usize, f64, [f64; 9], [f64; 9], f64) {
-    let xi = x[i];
-    let vi = v[i];
+    let xi = rec[i].x();
+    let vi = rec[i].v();
     let zero = V::splat(0.0);
-    // density diffusion (`diffusion = Some(rho)`): `sum_j m_j F (rho_j -
-    // rho_i) / rho_j`, which the caller scales by `-2 delta h c0`
-    let rho_i = diffusion.map_or(1.0, |r| r[i]);
-    let mut dif_l = zero;
-    let mut rs = [rho_i; BLOCK];
-    let mut rho_l = zero;
-    let mut g_l = [zero; 9];
-    let mut b_l = [zero; 9];
-    let mut dx = [[0.0f64; BLOCK]; 3];
-    let mut r2s = [0.0f64; BLOCK];
-    let mut wv = [[0.0f64; BLOCK]; 3];
-    let mut ms = [0.0f64; BLOCK];
+    // density diffusion: `sum_j m_j F (rho_j - rho_i) / rho_j`, which the
+    // caller scales by `-2 delta h c0`
+    let rho_i = if diffusion { rec[i].vr[3] } else { 1.0 };
+    let pad = PairRecord::new(xi, vi, 0.0, rho_i);
+    // (no `map` with lane operations here: a closure would not inherit
+    // the AVX2 target feature of the caller, and its lanes would be calls)
+    let xi4 = Own {
+        x: [V::splat(xi[0]), V::splat(xi[1]), V::splat(xi[2])],
+        v: [V::splat(vi[0]), V::splat(vi[1]), V::splat(vi[2])],
+        rho: V::splat(rho_i),
+    };
+    let mut sums = RatesSums {
+        rho: zero,
+        g: [zero; 9],
+        b: [zero; 9],
+        dif: zero,
+    };
     let mut fs = [0.0f64; BLOCK];
     let mut k_out = 0usize;
     for chunk in row.chunks(BLOCK) {
-        // gather + branchless compaction of the pairs within the support
+        // support test + branchless compaction of the pairs' indices
         let mut n = 0usize;
         for &j in chunk {
-            let ju = j as usize;
-            let xj = x[ju];
-            let vj = v[ju];
+            let xj = &rec[j as usize].xm;
             let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
             let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             cj[k_out + n] = j;
-            dx[0][n] = d[0];
-            dx[1][n] = d[1];
-            dx[2][n] = d[2];
-            r2s[n] = r2;
-            wv[0][n] = vj[0] - vi[0];
-            wv[1][n] = vj[1] - vi[1];
-            wv[2][n] = vj[2] - vi[2];
-            ms[n] = mass[ju];
-            if let Some(r) = diffusion {
-                rs[n] = r[ju];
-            }
             n += (r2 < supp2) as usize;
         }
-        // pad to whole lanes with pairs that contribute exactly zero
-        let n4 = n.div_ceil(LANES) * LANES;
-        for k in n..n4 {
-            dx[0][k] = 0.0;
-            dx[1][k] = 0.0;
-            dx[2][k] = 0.0;
-            r2s[k] = 0.0;
-            wv[0][k] = 0.0;
-            wv[1][k] = 0.0;
-            wv[2][k] = 0.0;
-            ms[k] = 0.0;
-            if diffusion.is_some() {
-                // rho_j = rho_i: the padded pair adds exactly 0 (no 0/0)
-                rs[k] = rho_i;
-            }
+        // LANES pairs at a time, gathered straight into lanes; the last
+        // group padded with `pad`
+        let pairs = &cj[k_out..k_out + n];
+        let mut groups = pairs.chunks_exact(LANES);
+        let mut k = 0;
+        for g in &mut groups {
+            let r = [
+                &rec[g[0] as usize],
+                &rec[g[1] as usize],
+                &rec[g[2] as usize],
+                &rec[g[3] as usize],
+            ];
+            sums.add(kern, h, corrected, diffusion, &xi4, r)
+                .store(&mut fs[k..]);
+            k += LANES;
         }
-        // contiguous arithmetic, LANES pairs at a time
-        for k in (0..n4).step_by(LANES) {
-            let f = kern.grad_factor4(V::load(&r2s[k..]).sqrt(), h);
-            let mj = V::load(&ms[k..]);
-            // pass B needs m_j F(r_ij): store the product, not F
-            let fm = f * mj;
-            fm.store(&mut fs[k..]);
-            if diffusion.is_some() {
-                let rj = V::load(&rs[k..]);
-                dif_l += fm * (rj - V::splat(rho_i)) / rj;
-            }
-            let d = [
-                V::load(&dx[0][k..]),
-                V::load(&dx[1][k..]),
-                V::load(&dx[2][k..]),
-            ];
-            let gw = [f * d[0], f * d[1], f * d[2]];
-            let vji = [
-                V::load(&wv[0][k..]),
-                V::load(&wv[1][k..]),
-                V::load(&wv[2][k..]),
-            ];
-            rho_l -= mj * (vji[0] * gw[0] + vji[1] * gw[1] + vji[2] * gw[2]);
-            let w = [mj * vji[0], mj * vji[1], mj * vji[2]];
-            for a in 0..3 {
-                for c in 0..3 {
-                    g_l[a * 3 + c] += w[a] * gw[c];
-                }
-            }
-            if corrected {
-                let e = [-mj * d[0], -mj * d[1], -mj * d[2]];
-                for a in 0..3 {
-                    for c in 0..3 {
-                        b_l[a * 3 + c] += e[a] * gw[c];
-                    }
-                }
-            }
+        let tail = groups.remainder();
+        if !tail.is_empty() {
+            let p = |l: usize| tail.get(l).map_or(&pad, |&j| &rec[j as usize]);
+            let r = [p(0), p(1), p(2), p(3)];
+            sums.add(kern, h, corrected, diffusion, &xi4, r)
+                .store(&mut fs[k..]);
         }
         cf[k_out..k_out + n].copy_from_slice(&fs[..n]);
         k_out += n;
@@ -222,10 +244,73 @@ fn rates_row<K: Kernel, V: Lanes>(
     let mut g = [0.0f64; 9];
     let mut b = [0.0f64; 9];
     for c in 0..9 {
-        g[c] = g_l[c].sum();
-        b[c] = b_l[c].sum();
+        g[c] = sums.g[c].sum();
+        b[c] = sums.b[c].sum();
     }
-    (k_out, rho_l.sum(), g, b, dif_l.sum())
+    (k_out, sums.rho.sum(), g, b, sums.dif.sum())
+}
+
+/// The fixed-order lane sums of one row of [`rates`] (lane `l` takes pair
+/// `l` of every group of [`LANES`]): `-sum m_j v_ji . grad W`, `G = sum m_j
+/// v_ji (x) grad W`, `B = -sum m_j x_ij (x) grad W` (kernel-gradient
+/// correction) and the density diffusion's `sum m_j F (rho_j - rho_i) /
+/// rho_j`.
+struct RatesSums<V> {
+    rho: V,
+    g: [V; 9],
+    b: [V; 9],
+    dif: V,
+}
+
+/// Particle `i`'s position, velocity and density in all lanes.
+struct Own<V> {
+    x: [V; 3],
+    v: [V; 3],
+    rho: V,
+}
+
+impl<V: Lanes> RatesSums<V> {
+    /// Add [`LANES`] pairs of particle `i` (`me`) with the neighbours of
+    /// records `r`; returns their `m_j F(r_ij)` (what pass B needs).
+    #[inline(always)]
+    fn add<K: Kernel>(
+        &mut self,
+        kern: K,
+        h: f64,
+        corrected: bool,
+        diffusion: bool,
+        me: &Own<V>,
+        r: [&PairRecord; LANES],
+    ) -> V {
+        let [xj0, xj1, xj2, mj] = V::transpose4([&r[0].xm, &r[1].xm, &r[2].xm, &r[3].xm]);
+        let [vj0, vj1, vj2, rj] = V::transpose4([&r[0].vr, &r[1].vr, &r[2].vr, &r[3].vr]);
+        let d = [me.x[0] - xj0, me.x[1] - xj1, me.x[2] - xj2];
+        let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let f = kern.grad_factor4(r2.sqrt(), h);
+        // pass B needs m_j F(r_ij): the product, not F
+        let fm = f * mj;
+        if diffusion {
+            self.dif += fm * (rj - me.rho) / rj;
+        }
+        let gw = [f * d[0], f * d[1], f * d[2]];
+        let vji = [vj0 - me.v[0], vj1 - me.v[1], vj2 - me.v[2]];
+        self.rho -= mj * (vji[0] * gw[0] + vji[1] * gw[1] + vji[2] * gw[2]);
+        let w = [mj * vji[0], mj * vji[1], mj * vji[2]];
+        for a in 0..3 {
+            for c in 0..3 {
+                self.g[a * 3 + c] += w[a] * gw[c];
+            }
+        }
+        if corrected {
+            let e = [-mj * d[0], -mj * d[1], -mj * d[2]];
+            for a in 0..3 {
+                for c in 0..3 {
+                    self.b[a * 3 + c] += e[a] * gw[c];
+                }
+            }
+        }
+        fm
+    }
 }
 
 /// One row's outputs of [`rates`]: `drho`, (`L`, `B^-1`), (pair count,
@@ -266,9 +351,11 @@ pub fn rates<K: Kernel>(
     let supp2 = kern.support(h) * kern.support(h);
     let corrected = pp.corrected_gradient;
     // the density diffusion: skipped entirely at delta = 0 (the reference)
-    let diffusion = (pp.density_diffusion != 0.0).then_some(rho);
+    let diffusion = pp.density_diffusion != 0.0;
     let dif_scale = -2.0 * pp.density_diffusion * h * pp.c0;
     cache.fit(nl);
+    pack_records(x, v, mass, rho, &mut cache.rec);
+    let rec = &cache.rec[..];
     let stride = cache.stride;
     let simd = simd_level();
     // one particle's row: its outputs, and its diffusion rate's slot when
@@ -281,24 +368,14 @@ pub fn rates<K: Kernel>(
             Simd::Avx2 => {
                 // SAFETY: `simd_level` returned Avx2 only after
                 // detecting the AVX2 feature on this CPU.
-                unsafe {
-                    rates_row_avx2(
-                        kern, h, supp2, corrected, i, x, v, mass, diffusion, row, cj, cf,
-                    )
-                }
+                unsafe { rates_row_avx2(kern, h, supp2, corrected, diffusion, i, rec, row, cj, cf) }
             }
-            _ => rates_row::<K, F4>(
-                kern, h, supp2, corrected, i, x, v, mass, diffusion, row, cj, cf,
-            ),
+            _ => rates_row::<K, F4>(kern, h, supp2, corrected, diffusion, i, rec, row, cj, cf),
         };
         *cnt = k as u32;
         *dr = acc_rho;
         // the diffusion's rate, added to either continuity form below
-        let dif = if diffusion.is_some() {
-            dif_scale * dif
-        } else {
-            0.0
-        };
+        let dif = if diffusion { dif_scale * dif } else { 0.0 };
         if let Some(dfo) = dfo {
             *dfo = dif;
         }
@@ -323,14 +400,14 @@ pub fn rates<K: Kernel>(
                 *bi_out = bi;
                 // continuity consistent with the corrected gradient
                 *dr = -rho[i] * (out[0] + out[4] + out[8]);
-                if diffusion.is_some() {
+                if diffusion {
                     *dr += dif;
                 }
                 return;
             }
             *bi_out = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
         }
-        if diffusion.is_some() {
+        if diffusion {
             *dr += dif;
         }
         *li = g;
@@ -405,18 +482,14 @@ unsafe fn rates_row_avx2<K: Kernel>(
     h: f64,
     supp2: f64,
     corrected: bool,
+    diffusion: bool,
     i: usize,
-    x: &[V3],
-    v: &[V3],
-    mass: &[f64],
-    diffusion: Option<&[f64]>,
+    rec: &[PairRecord],
     row: &[u32],
     cj: &mut [u32],
     cf: &mut [f64],
 ) -> (usize, f64, [f64; 9], [f64; 9], f64) {
-    rates_row::<K, crate::simd::avx::A4>(
-        kern, h, supp2, corrected, i, x, v, mass, diffusion, row, cj, cf,
-    )
+    rates_row::<K, crate::simd::avx::A4>(kern, h, supp2, corrected, diffusion, i, rec, row, cj, cf)
 }
 
 /// Inverse of a 3x3 matrix (row major); `None` when nearly singular.
@@ -873,16 +946,16 @@ mod tests {
         let dens: Vec<f64> = (0..n)
             .map(|k| 900.0 * (1.0 + 0.01 * ((k * 13 % 7) as f64 - 3.0)))
             .collect();
+        let mut rec = Vec::new();
+        pack_records(&x, &v, &mass, &dens, &mut rec);
         let (k, rho, g, b, dif0) = rates_row::<_, F4>(
             kern,
             h,
             supp * supp,
             true,
+            false,
             i,
-            &x,
-            &v,
-            &mass,
-            None,
+            &rec,
             row,
             &mut cj,
             &mut cf,
@@ -894,11 +967,9 @@ mod tests {
             h,
             supp * supp,
             true,
+            true,
             i,
-            &x,
-            &v,
-            &mass,
-            Some(&dens),
+            &rec,
             row,
             &mut cj_d,
             &mut cf_d,
@@ -961,11 +1032,9 @@ mod tests {
                     h,
                     supp * supp,
                     true,
+                    true,
                     i,
-                    &x,
-                    &v,
-                    &mass,
-                    Some(&dens),
+                    &rec,
                     row,
                     &mut cj2,
                     &mut cf2,

@@ -38,6 +38,10 @@ pub trait Lanes:
     fn to_array(self) -> [f64; 4];
     /// Lanes from an array.
     fn from_array(a: [f64; 4]) -> Self;
+    /// Four records' fields into lanes (a 4 x 4 transpose): lane `l` of
+    /// output `c` is `rows[l][c]`. The gather of the pair loops: four
+    /// neighbours' packed records, one load each, in registers.
+    fn transpose4(rows: [&[f64; 4]; 4]) -> [Self; 4];
 }
 
 impl Lanes for F4 {
@@ -76,6 +80,10 @@ impl Lanes for F4 {
     #[inline(always)]
     fn from_array(a: [f64; 4]) -> Self {
         F4(a)
+    }
+    #[inline(always)]
+    fn transpose4(rows: [&[f64; 4]; 4]) -> [Self; 4] {
+        std::array::from_fn(|c| F4(std::array::from_fn(|l| rows[l][c])))
     }
 }
 
@@ -319,6 +327,30 @@ pub(crate) mod avx {
         fn from_array(a: [f64; 4]) -> Self {
             A4(unsafe { _mm256_loadu_pd(a.as_ptr()) })
         }
+        #[inline(always)]
+        fn transpose4(r: [&[f64; 4]; 4]) -> [Self; 4] {
+            // rows a, b, c, d: two 128-bit loads per register, [a0 a1 c0
+            // c1], [b0 b1 d0 d1] (and the upper halves), then the in-lane
+            // unpacks give [a0 b0 c0 d0], [a1 b1 c1 d1], ...
+            unsafe {
+                let half = |p: &[f64; 4], q: &[f64; 4], o: usize| {
+                    _mm256_insertf128_pd::<1>(
+                        _mm256_castpd128_pd256(_mm_loadu_pd(p.as_ptr().add(o))),
+                        _mm_loadu_pd(q.as_ptr().add(o)),
+                    )
+                };
+                let lo02 = half(r[0], r[2], 0);
+                let lo13 = half(r[1], r[3], 0);
+                let hi02 = half(r[0], r[2], 2);
+                let hi13 = half(r[1], r[3], 2);
+                [
+                    A4(_mm256_unpacklo_pd(lo02, lo13)),
+                    A4(_mm256_unpackhi_pd(lo02, lo13)),
+                    A4(_mm256_unpacklo_pd(hi02, hi13)),
+                    A4(_mm256_unpackhi_pd(hi02, hi13)),
+                ]
+            }
+        }
     }
 }
 
@@ -344,6 +376,43 @@ mod tests {
         );
         assert_eq!(a.select_gt(0.2, a, b).0, [1.5, 7.0, 3.25, 0.2]);
         assert_eq!(a.below_or_zero(1.0, b).0, [0.0, 7.0, 0.0, 0.2]);
+    }
+
+    /// `transpose4` puts field `c` of record `l` in lane `l` of output `c`,
+    /// in both implementations, bit for bit (signed zeros and a NaN
+    /// payload included).
+    #[test]
+    fn transpose4_gathers_record_fields_into_lanes() {
+        let recs: Vec<[f64; 4]> = (0..4)
+            .map(|l| std::array::from_fn(|c| (10 * l + c) as f64 + 0.25))
+            .collect();
+        let mut recs = recs;
+        recs[1][2] = -0.0;
+        recs[3][0] = f64::from_bits(0x7ff8_0000_dead_beef);
+        let rows: [&[f64; 4]; 4] = std::array::from_fn(|l| &recs[l]);
+        fn check<V: super::Lanes>(rows: [&[f64; 4]; 4]) {
+            let t = V::transpose4(rows);
+            for c in 0..4 {
+                let lanes = t[c].to_array();
+                for l in 0..4 {
+                    assert_eq!(
+                        lanes[l].to_bits(),
+                        rows[l][c].to_bits(),
+                        "field {c} lane {l}"
+                    );
+                }
+            }
+        }
+        check::<F4>(rows);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            #[target_feature(enable = "avx2")]
+            unsafe fn check_avx(rows: [&[f64; 4]; 4]) {
+                check::<super::avx::A4>(rows)
+            }
+            // SAFETY: AVX2 detected above
+            unsafe { check_avx(rows) };
+        }
     }
 
     /// The AVX lanes give the portable lanes' results bit for bit.
