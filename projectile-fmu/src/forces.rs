@@ -28,7 +28,7 @@
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::particles::{Sym, V3};
-use crate::simd::{Lanes, F4};
+use crate::simd::{prefetch, Lanes, F4};
 use rayon::prelude::*;
 use std::ops::{Add, Mul};
 
@@ -156,6 +156,9 @@ const BLOCK: usize = 64;
 /// the order of every sum is fixed by the row alone (bit-identical for any
 /// thread count) while the arithmetic runs in SIMD lanes.
 const LANES: usize = 4;
+/// The pair loops prefetch the neighbour (pass A) or pair-cache (pass B)
+/// row of the particle this many rows ahead.
+const PREFETCH_ROWS: usize = 2;
 
 /// Per-row body of [`rates`] (inlined into the SIMD-feature variants),
 /// over the packed records `rec` (see [`PairRecord`]); `diffusion`: the
@@ -362,6 +365,9 @@ pub fn rates<K: Kernel>(
     // the caller records it
     let row_body = |i: usize, row_out: RatesOut<'_>, dfo: Option<&mut f64>| {
         let (dr, (li, bi_out), (cnt, (cj, cf))) = row_out;
+        if i + PREFETCH_ROWS < n_owned {
+            prefetch(nl.of(i + PREFETCH_ROWS));
+        }
         let row = nl.of(i);
         let (k, acc_rho, mut g, mut b, dif) = match simd {
             #[cfg(target_arch = "x86_64")]
@@ -544,6 +550,11 @@ pub fn accelerations<K: Kernel>(
             .par_iter_mut()
             .enumerate()
             .for_each(|(i, ai)| {
+                if i + PREFETCH_ROWS < n_owned {
+                    let (js, fs) = cache.row(i + PREFETCH_ROWS);
+                    prefetch(js);
+                    prefetch(fs);
+                }
                 let (js, fs) = cache.row(i);
                 *ai = match simd {
                     #[cfg(target_arch = "x86_64")]
@@ -1051,6 +1062,34 @@ mod tests {
                 assert_eq!(g2[c].to_bits(), g[c].to_bits());
                 assert_eq!(b2[c].to_bits(), b[c].to_bits());
             }
+        }
+    }
+
+    /// The packed records hold each particle's fields unchanged, one
+    /// 64-byte-aligned cache line each.
+    #[test]
+    fn records_pack_the_particle_fields() {
+        assert_eq!(std::mem::size_of::<PairRecord>(), 64);
+        assert_eq!(std::mem::align_of::<PairRecord>(), 64);
+        let x: Vec<V3> = vec![[1.0, 2.0, 3.0], [-4.0, 5.5, -0.0], [1e-3, -2e-3, 7.0]];
+        let v: Vec<V3> = vec![[0.5, -70.0, 1e-9], [0.0, -0.0, 3.0], [2.0, 2.0, 2.0]];
+        let mass = vec![1e-6, 2e-6, 3e-6];
+        let rho = vec![900.0, 917.5, 1000.25];
+        // a longer scratch vector from an earlier step: resized
+        let mut rec = vec![PairRecord::new([9.0; 3], [9.0; 3], 9.0, 9.0); 5];
+        pack_records(&x, &v, &mass, &rho, &mut rec);
+        assert_eq!(rec.len(), 3);
+        assert_eq!(rec.as_ptr() as usize % 64, 0);
+        for i in 0..3 {
+            let (r, x, v) = (&rec[i], x[i], v[i]);
+            let want_xm = [x[0], x[1], x[2], mass[i]];
+            let want_vr = [v[0], v[1], v[2], rho[i]];
+            for c in 0..4 {
+                assert_eq!(r.xm[c].to_bits(), want_xm[c].to_bits());
+                assert_eq!(r.vr[c].to_bits(), want_vr[c].to_bits());
+            }
+            assert_eq!(r.x(), x);
+            assert_eq!(r.v(), v);
         }
     }
 

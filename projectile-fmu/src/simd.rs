@@ -87,6 +87,29 @@ impl Lanes for F4 {
     }
 }
 
+/// Ask the CPU to bring the cache lines of `s` towards the core (a hint:
+/// no effect on any result). The pair loops call it on the rows they will
+/// read a few rows later (the neighbour and pair-cache rows are far apart
+/// in memory, so the hardware prefetchers start each one with misses).
+#[inline(always)]
+pub fn prefetch<T>(s: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = s.as_ptr() as *const i8;
+        let bytes = std::mem::size_of_val(s);
+        let mut o = 0;
+        while o < bytes {
+            // SAFETY: the address lies inside `s`; a prefetch never faults
+            // and changes no memory (SSE, in the x86-64 baseline)
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(p.add(o)) };
+            o += 64;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = s;
+}
+
 /// Four `f64` lanes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[repr(C, align(32))]
