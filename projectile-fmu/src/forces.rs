@@ -326,11 +326,13 @@ type RatesOut<'a> = (
 
 /// Continuity and velocity gradient (pass A) of the owned particles
 /// `0..n_owned` (their neighbours may be ghosts, `n_owned..x.len()`);
-/// fills the pair cache. Per row: the neighbours are gathered in blocks,
-/// the pairs within the support compacted without branches, then the
-/// kernel gradient and the sums run over contiguous stack buffers in
-/// [`LANES`]-wide fixed-order partial sums (vectorised; on x86-64 with
-/// AVX2 when the CPU has it, same results bit for bit). `dif_out`, when
+/// fills the pair cache. The particles' fields are first packed into one
+/// record each ([`PairRecord`]); per row, in blocks of neighbours: the
+/// pairs within the support compacted without branches (their indices
+/// only), then the kernel gradient and the sums over the compacted pairs'
+/// records, transposed into lanes, in [`LANES`]-wide fixed-order partial
+/// sums (vectorised; on x86-64 with AVX2 when the CPU has it, same
+/// results bit for bit). `dif_out`, when
 /// given (at least `n_owned` long), receives the density diffusion's part
 /// of `drho` (0 when `pp.density_diffusion` is 0), for its energy booking;
 /// `None` (the simulation's default, the diffusion off) writes nothing.
