@@ -756,10 +756,11 @@ def fe_section():
         pb = {round(q["time_s"] * 1e6): q for q in b["solid_phase"]}
         d20 = pb[20]["failed_volume_fraction"] - pa[20]["failed_volume_fraction"] if 20 in pa and 20 in pb else float("nan")
         w(f"From n = {a['divisions']} to n = {b['divisions']} the failed fraction at 20 us changes by {d20:+.3f}" +
-          (": the coarse mesh fails far more of the interior before the rear reflection, the mesh-converged continuum "
+          (": the coarse mesh fails far more of the interior before the rear reflection, the finer mesh "
            "much less" if b["divisions"] > a["divisions"] and d20 < -0.1 else "") +
-          f" ({SOLID_FE_DOC}, \"Mesh convergence\", has the whole series to n = 40). With the reference's zero bulk viscosity the n = 32 "
-          "answer fails more (not converged at n = 32 / 40, moving toward the viscous one; same page, \"What the "
+          f" ({SOLID_FE_DOC}, \"Mesh convergence\", has the whole series to n = 48: n = 48 fails 0.06 less at 20 us and pushes 13-15 % harder than n = 40, "
+          "so no mesh here is converged to 0.05 / 10 %). With the reference's zero bulk viscosity the n = 32 "
+          "answer fails more (not converged at n = 32 / 40 / 48, moving the same way; same page, \"What the "
           "converged answer depends on\").")
         w()
 

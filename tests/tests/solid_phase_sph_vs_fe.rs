@@ -29,10 +29,13 @@
 //! 0.630 at 10 / 20 / 30 / 40 us; 10 us force 6.94 / 5.50, 6.00 / 11.92,
 //! 6.98 / 15.40, 5.68 / 17.41 kN, +26 / -50 / -55 / -67 %; from the first
 //! particle's, as measured before: 0.112 / 0.694 / 0.862 / 0.928 failed,
-//! 2.91 / 6.41 / 5.38 / 6.87 kN). The FE is mesh-converged to the
+//! 2.91 / 6.41 / 5.38 / 6.87 kN). The FE agrees with itself to the
 //! issue's tolerances between quarter meshes n = 32 and 40 (failed fraction
-//! within 0.043, 10 us force within 5.5 %, default bulk viscosity), but the
-//! SPH is not near it: at 2.78 mm it fails 0.4 more of the stone by 20 us
+//! within 0.043, 10 us force within 5.5 %, default bulk viscosity) but not
+//! with n = 48 (failed fraction -0.060 at 20 us, force +13-15 % at 20-50
+//! us: docs/solid-phase-fe.md, "Mesh convergence"), so it is not converged
+//! either. The SPH is further from it than n = 32 is from n = 48: at
+//! 2.78 mm it fails 0.4 more of the stone by 20 us
 //! and its force is 40-55 % of the FE's at 20-40 us; refining the SPH
 //! (1.85 mm, 1.39 mm quarter) does not move it toward the FE monotonically
 //! (docs/solid-phase-fe.md, "SPH against the converged FE"). The FE
