@@ -660,7 +660,17 @@ pub struct PlateModel {
     config: PlateConfig,
     ids: Ids,
     plate: Option<Plate>,
+    /// Diagnostic record of the plate's inputs (see [`RECORD_ENV`]).
+    record: Option<std::fs::File>,
 }
+
+/// Environment variable naming a file to which the plate FMU writes its
+/// parameters and, every communication step, the inputs it received (a
+/// diagnostic: `plate_fmu::replay` reads it back and drives a plate alone
+/// through the same steps, bit for bit, to trace what happens inside a
+/// coupled run; `examples/onset_trace.rs`). Unset (the default): nothing
+/// is written.
+pub const RECORD_ENV: &str = "HAIL_PLATE_RECORD";
 
 #[derive(Serialize, Deserialize)]
 struct Saved {
@@ -838,6 +848,7 @@ impl FmuModel for PlateModel {
             config,
             ids,
             plate: None,
+            record: None,
         })
     }
 
@@ -855,6 +866,11 @@ impl FmuModel for PlateModel {
             for a in 0..4 {
                 io.ints_mut(self.ids.facets)[4 * k + a] = f[a] as i32;
             }
+        }
+        if let Some(path) = std::env::var_os(RECORD_ENV) {
+            let f = crate::replay::create(std::path::Path::new(&path), plate.params())
+                .map_err(|e| ModelError::Other(format!("{RECORD_ENV}: {e}")))?;
+            self.record = Some(f);
         }
         self.plate = Some(plate);
         self.read_inputs(io)?;
@@ -876,6 +892,16 @@ impl FmuModel for PlateModel {
             .as_mut()
             .ok_or_else(|| ModelError::Other("step before setup".into()))?;
         let t0 = p.time();
+        if let Some(f) = self.record.as_mut() {
+            crate::replay::append(
+                f,
+                t0,
+                h,
+                io.real(self.ids.load),
+                io.reals(self.ids.surface_f),
+            )
+            .map_err(|e| ModelError::Other(format!("{RECORD_ENV}: {e}")))?;
+        }
         p.advance(t0 + h).map_err(|e| ModelError::Failed {
             time: t0,
             message: e.to_string(),

@@ -17,7 +17,9 @@
 //! - [`insitu`]: in-situ transverse and shear strengths of plies in a
 //!   laminate (Camanho et al. 2006), a model variant;
 //! - [`delamination`]: the quadratic interlaminar-stress onset criterion
-//!   at each ply interface (Brewer & Lagace 1988).
+//!   at each ply interface (Brewer & Lagace 1988);
+//! - [`replay`]: a record of the FMU's inputs that drives a plate alone
+//!   through a coupled run's steps bit for bit (a diagnostic).
 
 pub mod clt;
 pub mod delamination;
@@ -29,6 +31,7 @@ pub mod insitu;
 pub mod layup;
 pub mod plate;
 pub mod ply;
+pub mod replay;
 
 pub use clt::Abd;
 pub use element::PlyElement;
