@@ -21,7 +21,11 @@
 //! factor, the element's hourglass and strain energy, and the contact
 //! force on its four top nodes (`trace.csv` in `out_dir`).
 //!
-//! Args: record t_end_us out_dir [n_trace]
+//! With `smooth_steps` k > 1 every node's force is first replaced by its
+//! centred k-step running mean (the coupled run's load without its
+//! high-frequency content: contact chatter, particle-layer pulses).
+//!
+//! Args: record t_end_us out_dir [n_trace] [smooth_steps]
 use std::io::Write;
 use std::path::Path;
 
@@ -31,17 +35,31 @@ use plate_fmu::{HashinPly, Plate, PlyState};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();
     if a.len() < 4 {
-        return Err("args: record t_end_us out_dir [n_trace]".into());
+        return Err("args: record t_end_us out_dir [n_trace] [smooth_steps]".into());
     }
     let rec_path = Path::new(&a[1]);
     let t_end = a[2].parse::<f64>()? * 1e-6;
     let out = Path::new(&a[3]);
     let n_trace: usize = a.get(4).map(|s| s.parse()).transpose()?.unwrap_or(4);
+    let smooth: usize = a.get(5).map(|s| s.parse()).transpose()?.unwrap_or(1);
     std::fs::create_dir_all(out)?;
 
-    // ---- pass 1: onsets
+    // ---- the record's steps up to t_end, optionally smoothed in time
     let mut rec = Record::open(rec_path)?;
     let params = rec.params().clone();
+    let mut steps = Vec::new();
+    while let Some(step) = rec.next_step()? {
+        if step.t0 >= t_end {
+            break;
+        }
+        steps.push(step);
+    }
+    if smooth > 1 {
+        steps = smoothed(&steps, smooth);
+        println!("surface forces replaced by their centred {smooth}-step running mean (each node)");
+    }
+
+    // ---- pass 1: onsets
     let mut plate = Plate::new(params.clone())?;
     let (nx, ny) = plate.cells();
     let per = nx * ny;
@@ -79,10 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         f1,
         "time_us,ply,ix,iy,x_mm,y_mm,r_mm,mode,first_mode_of_element,s11,s22,s33,s12,s23,s31,term_normal,term_transverse,term_longitudinal_shear,isolated,s22_nbr,s33_nbr,s12_nbr,s31_nbr,s23_nbr,peak_nodal_force_N"
     )?;
-    while let Some(step) = rec.next_step()? {
-        if step.t0 >= t_end {
-            break;
-        }
+    for step in &steps {
         step.apply(&mut plate)?;
         let t = plate.time();
         let st = plate.solid().state().material.clone();
@@ -148,9 +163,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!(
-        "pass 1 to {:.1} us: {} onsets",
+        "pass 1 to {:.1} us: {} onsets; damaged area {:.1} mm^2, centre deflection {:.6} mm, max nodal force {:.3} N (compare the run's summary.json)",
         plate.time() * 1e6,
-        onsets.len()
+        onsets.len(),
+        plate.damaged_area() * 1e6,
+        plate.center_deflection() * 1e3,
+        plate.max_nodal_force()
     );
     // counts per ply and mode; isolated and r > 10 mm
     for p in 0..nplies {
@@ -196,7 +214,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!("tracing elements {chosen:?}");
-    let mut rec = Record::open(rec_path)?;
     let mut plate = Plate::new(params.clone())?;
     let mut f2 = std::fs::File::create(out.join("trace.csv"))?;
     writeln!(
@@ -204,10 +221,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "time_us,element,ply,ix,iy,s11,s22,s33,s12,s23,s31,s11_nbr,s22_nbr,s33_nbr,s12_nbr,s23_nbr,s31_nbr,r_mt_over_kappa,d_mt,strain_energy_uJ,hourglass_energy_uJ,top_node_force_z_N,peak_nodal_force_N"
     )?;
     let sx = nx + 1;
-    while let Some(step) = rec.next_step()? {
-        if step.t0 >= t_end {
-            break;
-        }
+    for step in &steps {
         step.apply(&mut plate)?;
         let t = plate.time();
         for &e in &chosen {
@@ -263,6 +277,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         out.join("trace.csv").display()
     );
     Ok(())
+}
+
+/// Each node's surface force (and the load) replaced by its centred
+/// running mean over `k` steps (the window cut at the record's ends):
+/// the same load without its content above about `1 / (k h)`.
+fn smoothed(steps: &[plate_fmu::replay::Step], k: usize) -> Vec<plate_fmu::replay::Step> {
+    let n = steps.len();
+    let half = k / 2;
+    (0..n)
+        .map(|i| {
+            let (lo, hi) = (i.saturating_sub(half), (i + k - half).min(n));
+            let w = (hi - lo) as f64;
+            let mut f = vec![0.0; steps[i].surface_f.len()];
+            let mut load = 0.0;
+            for s in &steps[lo..hi] {
+                for (a, b) in f.iter_mut().zip(&s.surface_f) {
+                    *a += b / w;
+                }
+                load += s.load / w;
+            }
+            plate_fmu::replay::Step {
+                t0: steps[i].t0,
+                h: steps[i].h,
+                load,
+                surface_f: f,
+            }
+        })
+        .collect()
 }
 
 struct Onset {
