@@ -314,6 +314,10 @@ pub mod vars {
     pub const FAILED_FRACTION: &str = "particles.failed_fraction";
     pub const GAUGE_FORCE: &str = "gauge.force_N";
     pub const INTERFACE_FORCE: &str = "interface.force_N";
+    /// Optional target output: the longest communication step the target
+    /// can be coupled at (docs/interface.md); the run refuses a coarser
+    /// `coupling.step_s`.
+    pub const MAX_COMMUNICATION_STEP: &str = "target.max_communication_step_s";
     /// Optional projectile outputs recorded in summary.json when present.
     pub const PARTICLES: &[&str] = &["particles.count", "sph.particles", "particles"];
     /// Optional projectile output: SPH steps taken (summary.json `projectile_steps`).

@@ -216,6 +216,7 @@ struct Ids {
     e_interface: VarId,
     e_fracture: VarId,
     max_nodal_f: VarId,
+    max_step: VarId,
     momentum: VarId,
     reaction: VarId,
     damage_map: VarId,
@@ -535,6 +536,16 @@ fn table(cfg: &PlateConfig) -> (VariableTable, Ids) {
                  over the node's area dx dy, the largest contact pressure",
             )
             .id(),
+        max_step: t
+            .real("target.max_communication_step_s")
+            .output()
+            .unit("s")
+            .describe(
+                "longest communication step at which the contact force held over the step does not ring the plies: \
+                 a fifth of one element layer's through-thickness period pi t sqrt(rho / C33) \
+                 (docs/interface.md; the master refuses a coarser coupling.step_s)",
+            )
+            .id(),
         momentum: t
             .real("plate.momentum_Ns")
             .output()
@@ -787,6 +798,7 @@ impl PlateModel {
         );
         io.set_real(i.e_fracture, p.interface_fracture_energy().unwrap_or(0.0));
         io.set_real(i.max_nodal_f, p.max_nodal_force());
+        io.set_real(i.max_step, p.max_communication_step());
         io.set_real(i.momentum, -p.momentum()[2]);
         let (cx, cy) = p.cells();
         io.set_real(i.cells_x, cx as f64);

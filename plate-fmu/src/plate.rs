@@ -26,6 +26,15 @@ use crate::hashin::{Mode, PlyState};
 use crate::layup::Layup;
 use crate::ply::PlyMaterial;
 
+/// Communication steps per through-thickness period of an element layer
+/// that a coupled run needs ([`Plate::max_communication_step`]). Measured
+/// (docs/validation/plate.md, "The stone no coarser than the plate, and the
+/// coupling step"; 4 mm panel, 0.5 mm plies, period 0.57 us, 25 m/s): at
+/// 2.85 steps per period (0.2 us) the held contact force rings the plies
+/// and damages 962-2,856 mm^2; at 5.7 and 11.4 (0.1, 0.05 us) 12.5 mm^2 at
+/// the same force. 5 lies between the two measured sides, on the safe one.
+pub const STEPS_PER_THROUGH_THICKNESS_PERIOD: f64 = 5.0;
+
 /// Edge support of the plate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -1306,6 +1315,27 @@ impl Plate {
     /// Stable step (s), including the cohesive interface springs.
     pub fn dt_stable(&self) -> f64 {
         self.dt
+    }
+
+    /// Period (s) of one element layer's through-thickness mode,
+    /// `T = pi t sqrt(rho / C33)` (`t` the element layer's thickness,
+    /// `C33` the ply's through-thickness stiffness, which a rotation about
+    /// `z` leaves unchanged): the mode of two lumped half masses on the
+    /// layer's spring, `omega = 2 c / t`. It is the mode a contact force
+    /// held over the coupling step rings (docs/validation/plate.md, "The
+    /// stone no coarser than the plate, and the coupling step": 0.57 us
+    /// for 0.5 mm plies).
+    pub fn through_thickness_period(&self) -> f64 {
+        let t = self.params.ply_thickness_m / self.params.elements_per_ply as f64;
+        let c33 = self.params.ply.stiffness()[2][2];
+        std::f64::consts::PI * t * (self.params.ply.rho_kgpm3 / c33).sqrt()
+    }
+
+    /// The longest communication step (s) at which the held contact force
+    /// does not ring the plies: [`Self::through_thickness_period`] divided
+    /// by [`STEPS_PER_THROUGH_THICKNESS_PERIOD`].
+    pub fn max_communication_step(&self) -> f64 {
+        self.through_thickness_period() / STEPS_PER_THROUGH_THICKNESS_PERIOD
     }
     /// Total mass (kg) of the modelled part.
     pub fn total_mass(&self) -> f64 {

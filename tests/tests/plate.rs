@@ -13,7 +13,7 @@
 //!
 //! About 20 s per case on 2 cores (the cohesive case longer).
 
-use hail_tests::{num, run, scratch};
+use hail_tests::{hail, num, run, scratch};
 
 /// The small coupled case (80 mm [0/90]s plate, 5 mm stone, 0.3 ms) with
 /// the given contact footprint: its summary and output directory, after
@@ -166,4 +166,80 @@ fn coupled_balance_with_cohesive_interfaces() {
     // booking of damaged plies whose stiffness switches with the sign of
     // the fibre or matrix stress while the detached plies flap;
     // docs/validation/plate.md)
+}
+
+/// A coupling step longer than the plate's `target.max_communication_step_s`
+/// (a fifth of a ply element's through-thickness period, 0.113 us for
+/// 0.5 mm plies, 0.057 us for 0.25 mm) is refused before the first step,
+/// naming the field and what is allowed; the scenario's 0.1 us passes for
+/// the 0.5 mm plies, and is refused for 0.25 mm plies (a 2 mm panel of
+/// the same layup), which need 0.05 us.
+#[test]
+fn a_coupling_step_that_rings_the_plies_is_refused() {
+    let common = [
+        "--set",
+        "projectile.spacing_m=0.005",
+        "--set",
+        "run.end_time_s=2e-6",
+        "--set",
+        "output.figures=false",
+        "--quiet",
+    ];
+    let case = |tag: &str, extra: &[&str]| {
+        let out = scratch(&format!("plate-step-{tag}"));
+        let out_s = out.to_str().unwrap().to_string();
+        let mut args = vec![
+            "run",
+            "models/scenarios/plate-reference.toml",
+            "--out",
+            out_s.as_str(),
+        ];
+        args.extend_from_slice(&common);
+        args.extend_from_slice(extra);
+        (hail(&args), out)
+    };
+    for (tag, extra, allowed) in [
+        ("bar-step", &["--set", "coupling.step_s=2e-7"][..], 1.13e-7),
+        (
+            "thin-plies",
+            &["--set", "target.plate.ply_thickness_m=0.25e-3"][..],
+            5.66e-8,
+        ),
+    ] {
+        let (o, out) = case(tag, extra);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{tag}: accepted: {err}");
+        assert!(
+            err.contains("coupling.step_s") && err.contains("target.max_communication_step_s"),
+            "{tag}: {err}"
+        );
+        let named: f64 = err
+            .split("allowed: a target step of at most ")
+            .nth(1)
+            .and_then(|s| s.split_whitespace().next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("{tag}: no allowed step in {err}"));
+        assert!(
+            (named / allowed - 1.0).abs() < 0.01,
+            "{tag}: {named} vs {allowed}"
+        );
+        assert!(
+            !out.join("summary.json").exists(),
+            "{tag}: a refused run wrote a summary"
+        );
+    }
+    let (o, out) = case(
+        "thin-plies-fine",
+        &[
+            "--set",
+            "target.plate.ply_thickness_m=0.25e-3",
+            "--set",
+            "coupling.step_s=5e-8",
+        ],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let max = num(&s["target_outputs"], "target.max_communication_step_s");
+    assert!((max / 5.66e-8 - 1.0).abs() < 0.01, "{max}");
 }

@@ -321,7 +321,17 @@ pub(super) fn initialise(
         exec.watch(r);
     }
 
+    let max_step = units
+        .target
+        .and_then(|t| exec.var_ref(t, vars::MAX_COMMUNICATION_STEP).ok());
+    if let Some(r) = max_step {
+        exec.watch(r);
+    }
+
     exec.initialize(0, Some(f.run.end_time_s)).map_err(input)?;
+    if let Some(r) = max_step {
+        check_coupling_step(case, scenario, exec.value(r).scalar())?;
+    }
     let counts = Counts {
         particles: count(particles_ref, &exec),
         // the modelled elements: a quarter bar models a quarter of them
@@ -348,6 +358,39 @@ pub(super) fn initialise(
         counts,
         target_refs,
         sph,
+    })
+}
+
+/// Refuse a target communication step (`coupling.step_s` times
+/// `coupling.target_multiple`) longer than the target's own
+/// `target.max_communication_step_s` (docs/interface.md): a contact force
+/// held over more of the target's fastest mode than that rings it
+/// (docs/validation/plate.md, "The stone no coarser than the plate, and the
+/// coupling step": at 0.2 us the 0.5 mm plies' 0.57 us mode damages
+/// 80-230 times the area it damages at 0.1 us).
+fn check_coupling_step(case: &Case, scenario: &Scenario, max_s: f64) -> Result<()> {
+    let f = &scenario.file;
+    let step = case.clock.base_step_s * f.coupling.target_multiple as f64;
+    if !(max_s.is_finite() && max_s > 0.0) || step <= max_s * (1.0 + 1e-9) {
+        return Ok(());
+    }
+    let given = if f.coupling.target_multiple > 1 {
+        format!(
+            "{:e} s x coupling.target_multiple {} = {step:e} s",
+            f.coupling.step_s, f.coupling.target_multiple
+        )
+    } else {
+        format!("{:e} s", f.coupling.step_s)
+    };
+    Err(Error::Scenario {
+        origin: "scenario".into(),
+        field: "coupling.step_s".into(),
+        message: format!(
+            "{given} is longer than the target's target.max_communication_step_s = {max_s:.4e} s \
+             (plate: a fifth of a ply element's through-thickness period): a contact force held that long \
+             rings the target and over-predicts its damage (docs/validation/plate.md, \"The stone no coarser \
+             than the plate, and the coupling step\"); allowed: a target step of at most {max_s:.4e} s"
+        ),
     })
 }
 
