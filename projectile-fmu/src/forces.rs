@@ -148,8 +148,8 @@ impl PairCache {
     }
 }
 
-/// Pairs gathered per block of a row before the vectorised arithmetic
-/// (stack buffers: no allocation).
+/// Candidates of a row tested and compacted per block before the
+/// vectorised arithmetic (into the pair cache's row: no allocation).
 const BLOCK: usize = 64;
 /// Lanes of the fixed-order partial sums: pair `k` of a block adds to lane
 /// `k % LANES`, and the lanes are summed `(0 + 1) + (2 + 3)` at the end, so
@@ -165,10 +165,12 @@ const PREFETCH_ROWS: usize = 2;
 /// density diffusion's sum is wanted.
 ///
 /// Per block of [`BLOCK`] neighbours: the support test of each (its `r^2`
-/// from the record's position), the indices of the pairs within the
-/// support compacted into `cj` without branches (the only store per
-/// candidate); then [`LANES`] compacted pairs at a time, their records
-/// transposed straight into lanes, the kernel gradient and the sums. The
+/// from the record's position, [`LANES`] candidates at a time in lanes),
+/// the indices of the pairs within the support compacted into `cj`
+/// without branches (the only store per candidate); then [`LANES`]
+/// compacted pairs at a time, their records transposed straight into
+/// lanes, the kernel gradient and the sums, their `m_j F` stored straight
+/// into `cf`. The
 /// last group of a block is padded with a record of particle `i` itself of
 /// zero mass: `x_ij = 0`, `v_ji = 0`, `m_j = 0`, `rho_j = rho_i`, so it adds
 /// exactly zero (no 0/0).
@@ -206,12 +208,30 @@ fn rates_row<K: Kernel, V: Lanes>(
         b: [zero; 9],
         dif: zero,
     };
-    let mut fs = [0.0f64; BLOCK];
     let mut k_out = 0usize;
     for chunk in row.chunks(BLOCK) {
-        // support test + branchless compaction of the pairs' indices
+        // support test + branchless compaction of the pairs' indices:
+        // LANES candidates at a time in lanes (their records' positions
+        // transposed in, `r^2` and the comparison per lane), the rest of
+        // the block one by one; the same comparisons of the same `r^2`, so
+        // the same pairs in the same order
         let mut n = 0usize;
-        for &j in chunk {
+        let mut quads = chunk.chunks_exact(LANES);
+        for q in &mut quads {
+            let [xj0, xj1, xj2, _] = V::transpose4([
+                &rec[q[0] as usize].xm,
+                &rec[q[1] as usize].xm,
+                &rec[q[2] as usize].xm,
+                &rec[q[3] as usize].xm,
+            ]);
+            let d = [xi4.x[0] - xj0, xi4.x[1] - xj1, xi4.x[2] - xj2];
+            let inside = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).lt_mask(supp2);
+            for (l, &j) in q.iter().enumerate() {
+                cj[k_out + n] = j;
+                n += ((inside >> l) & 1) as usize;
+            }
+        }
+        for &j in quads.remainder() {
             let xj = &rec[j as usize].xm;
             let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
             let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -230,18 +250,21 @@ fn rates_row<K: Kernel, V: Lanes>(
                 &rec[g[2] as usize],
                 &rec[g[3] as usize],
             ];
+            // straight into the pair cache's row (no block buffer to copy)
             sums.add(kern, h, corrected, diffusion, &xi4, r)
-                .store(&mut fs[k..]);
+                .store(&mut cf[k_out + k..]);
             k += LANES;
         }
         let tail = groups.remainder();
         if !tail.is_empty() {
             let p = |l: usize| tail.get(l).map_or(&pad, |&j| &rec[j as usize]);
             let r = [p(0), p(1), p(2), p(3)];
-            sums.add(kern, h, corrected, diffusion, &xi4, r)
-                .store(&mut fs[k..]);
+            // the padded lanes are not stored: the row may end here
+            let fm = sums.add(kern, h, corrected, diffusion, &xi4, r).to_array();
+            for (l, &f) in fm.iter().enumerate().take(tail.len()) {
+                cf[k_out + k + l] = f;
+            }
         }
-        cf[k_out..k_out + n].copy_from_slice(&fs[..n]);
         k_out += n;
     }
     let mut g = [0.0f64; 9];

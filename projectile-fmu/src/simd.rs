@@ -42,6 +42,10 @@ pub trait Lanes:
     /// output `c` is `rows[l][c]`. The gather of the pair loops: four
     /// neighbours' packed records, one load each, in registers.
     fn transpose4(rows: [&[f64; 4]; 4]) -> [Self; 4];
+    /// The lanes below `t` as a bit mask: bit `l` is set when `lane l < t`
+    /// (the ordered comparison of IEEE: a NaN lane gives 0, as scalar `<`
+    /// does). The support test of the pair loops, four candidates at a time.
+    fn lt_mask(self, t: f64) -> u32;
 }
 
 impl Lanes for F4 {
@@ -84,6 +88,14 @@ impl Lanes for F4 {
     #[inline(always)]
     fn transpose4(rows: [&[f64; 4]; 4]) -> [Self; 4] {
         std::array::from_fn(|c| F4(std::array::from_fn(|l| rows[l][c])))
+    }
+    #[inline(always)]
+    fn lt_mask(self, t: f64) -> u32 {
+        let mut m = 0;
+        for l in 0..4 {
+            m |= ((self.0[l] < t) as u32) << l;
+        }
+        m
     }
 }
 
@@ -374,6 +386,14 @@ pub(crate) mod avx {
                 ]
             }
         }
+        #[inline(always)]
+        fn lt_mask(self, t: f64) -> u32 {
+            // ordered, non-signalling `<` per lane, its sign bits gathered
+            unsafe {
+                let m = _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, _mm256_set1_pd(t));
+                _mm256_movemask_pd(m) as u32
+            }
+        }
     }
 }
 
@@ -399,6 +419,11 @@ mod tests {
         );
         assert_eq!(a.select_gt(0.2, a, b).0, [1.5, 7.0, 3.25, 0.2]);
         assert_eq!(a.below_or_zero(1.0, b).0, [0.0, 7.0, 0.0, 0.2]);
+        // bit l = lane l below the threshold; NaN never is; -0 < 0 is false
+        use super::Lanes;
+        assert_eq!(a.lt_mask(1.0), 0b1010);
+        assert_eq!(F4([f64::NAN, -0.0, -1.0, 0.0]).lt_mask(0.0), 0b0100);
+        assert_eq!(F4([f64::NAN, 1.0, 2.0, 3.0]).lt_mask(f64::INFINITY), 0b1110);
     }
 
     /// `transpose4` puts field `c` of record `l` in lane `l` of output `c`,
@@ -459,6 +484,12 @@ mod tests {
                 a.max(b).to_array(),
                 a.select_gt(0.2, a, b).to_array(),
                 [a.sum(), 0.0, 0.0, 0.0],
+                [
+                    a.lt_mask(0.2) as f64,
+                    b.lt_mask(0.2) as f64,
+                    b.lt_mask(-0.0) as f64,
+                    V::from_array([f64::NAN, -1.0, 0.0, -0.0]).lt_mask(0.0) as f64,
+                ],
             ]
         }
         let a = [1.5, -2.0, 3.25, 0.1];
