@@ -1090,6 +1090,110 @@ mod tests {
         }
     }
 
+    /// The support test in lanes (four candidates at a time, the rest of a
+    /// block one by one) keeps exactly the pairs of the scalar test `r^2 <
+    /// support^2`, in the row's order, with the scalar `m_j F(r_ij)`, for
+    /// rows of every length around the lane and block sizes (tails of 0-3
+    /// candidates, a second block), candidates exactly at the support
+    /// (excluded) and a NaN position (excluded); the AVX2 build the same.
+    #[test]
+    fn support_test_in_lanes_keeps_the_scalar_pairs_in_order() {
+        let kern = QuinticSpline;
+        let h = 1.0e-3;
+        let supp = kern.support(h);
+        // particle 0 at the origin, then candidates: a pseudo-random cloud
+        // out to 1.3 supports, every 7th exactly at the support on an axis
+        let mut x: Vec<V3> = vec![[0.0; 3]];
+        let mut s = 12345u64;
+        let mut u = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 1..200 {
+            x.push(match k % 7 {
+                0 => [0.0, -supp, 0.0],
+                3 => [supp, 0.0, 0.0],
+                _ => [0.75 * supp * u(), 0.75 * supp * u(), 0.75 * supp * u()],
+            });
+        }
+        x[50] = [f64::NAN, 0.0, 0.0];
+        let n = x.len();
+        let v: Vec<V3> = (0..n).map(|k| [k as f64, -1.0, 0.5]).collect();
+        let mass: Vec<f64> = (0..n).map(|k| 1e-6 * (1.0 + 0.01 * k as f64)).collect();
+        let rho = vec![917.0; n];
+        let mut rec = Vec::new();
+        pack_records(&x, &v, &mass, &rho, &mut rec);
+        for len in (0..=9).chain([63, 64, 65, 66, 67, 68, 127, 128, 131, 199]) {
+            // a row in a scrambled order (the test must not rely on sorting)
+            let row: Vec<u32> = (0..len as u32).map(|k| 1 + (k * 37) % 199).collect();
+            let want: Vec<u32> = row
+                .iter()
+                .copied()
+                .filter(|&j| {
+                    let d = x[j as usize];
+                    d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < supp * supp
+                })
+                .collect();
+            let run = |avx: bool| {
+                let (mut cj, mut cf) = (vec![0u32; 200], vec![0.0f64; 200]);
+                let k = if avx {
+                    #[cfg(target_arch = "x86_64")]
+                    {
+                        // SAFETY: called only after AVX2 was detected
+                        unsafe {
+                            rates_row_avx2(
+                                kern,
+                                h,
+                                supp * supp,
+                                false,
+                                false,
+                                0,
+                                &rec,
+                                &row,
+                                &mut cj,
+                                &mut cf,
+                            )
+                        }
+                        .0
+                    }
+                    #[cfg(not(target_arch = "x86_64"))]
+                    unreachable!()
+                } else {
+                    rates_row::<_, F4>(
+                        kern,
+                        h,
+                        supp * supp,
+                        false,
+                        false,
+                        0,
+                        &rec,
+                        &row,
+                        &mut cj,
+                        &mut cf,
+                    )
+                    .0
+                };
+                (k, cj, cf)
+            };
+            let mut runs = vec![run(false)];
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                runs.push(run(true));
+            }
+            for (k, cj, cf) in runs {
+                assert_eq!(&cj[..k], &want[..], "row of {len}");
+                for (q, &j) in want.iter().enumerate() {
+                    let d = [-x[j as usize][0], -x[j as usize][1], -x[j as usize][2]];
+                    let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                    let f = kern.grad_factor(r, h) * mass[j as usize];
+                    assert_eq!(cf[q].to_bits(), f.to_bits(), "row of {len}, pair {q}");
+                }
+            }
+        }
+    }
+
     /// The packed records hold each particle's fields unchanged, one
     /// 64-byte-aligned cache line each.
     #[test]
