@@ -148,8 +148,8 @@ impl PairCache {
     }
 }
 
-/// Pairs gathered per block of a row before the vectorised arithmetic
-/// (stack buffers: no allocation).
+/// Candidates of a row tested and compacted per block before the
+/// vectorised arithmetic (into the pair cache's row: no allocation).
 const BLOCK: usize = 64;
 /// Lanes of the fixed-order partial sums: pair `k` of a block adds to lane
 /// `k % LANES`, and the lanes are summed `(0 + 1) + (2 + 3)` at the end, so
@@ -165,10 +165,12 @@ const PREFETCH_ROWS: usize = 2;
 /// density diffusion's sum is wanted.
 ///
 /// Per block of [`BLOCK`] neighbours: the support test of each (its `r^2`
-/// from the record's position), the indices of the pairs within the
-/// support compacted into `cj` without branches (the only store per
-/// candidate); then [`LANES`] compacted pairs at a time, their records
-/// transposed straight into lanes, the kernel gradient and the sums. The
+/// from the record's position, [`LANES`] candidates at a time in lanes),
+/// the indices of the pairs within the support compacted into `cj`
+/// without branches (the only store per candidate); then [`LANES`]
+/// compacted pairs at a time, their records transposed straight into
+/// lanes, the kernel gradient and the sums, their `m_j F` stored straight
+/// into `cf`. The
 /// last group of a block is padded with a record of particle `i` itself of
 /// zero mass: `x_ij = 0`, `v_ji = 0`, `m_j = 0`, `rho_j = rho_i`, so it adds
 /// exactly zero (no 0/0).
@@ -206,12 +208,30 @@ fn rates_row<K: Kernel, V: Lanes>(
         b: [zero; 9],
         dif: zero,
     };
-    let mut fs = [0.0f64; BLOCK];
     let mut k_out = 0usize;
     for chunk in row.chunks(BLOCK) {
-        // support test + branchless compaction of the pairs' indices
+        // support test + branchless compaction of the pairs' indices:
+        // LANES candidates at a time in lanes (their records' positions
+        // transposed in, `r^2` and the comparison per lane), the rest of
+        // the block one by one; the same comparisons of the same `r^2`, so
+        // the same pairs in the same order
         let mut n = 0usize;
-        for &j in chunk {
+        let mut quads = chunk.chunks_exact(LANES);
+        for q in &mut quads {
+            let [xj0, xj1, xj2, _] = V::transpose4([
+                &rec[q[0] as usize].xm,
+                &rec[q[1] as usize].xm,
+                &rec[q[2] as usize].xm,
+                &rec[q[3] as usize].xm,
+            ]);
+            let d = [xi4.x[0] - xj0, xi4.x[1] - xj1, xi4.x[2] - xj2];
+            let inside = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).lt_mask(supp2);
+            for (l, &j) in q.iter().enumerate() {
+                cj[k_out + n] = j;
+                n += ((inside >> l) & 1) as usize;
+            }
+        }
+        for &j in quads.remainder() {
             let xj = &rec[j as usize].xm;
             let d = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
             let r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
@@ -230,18 +250,21 @@ fn rates_row<K: Kernel, V: Lanes>(
                 &rec[g[2] as usize],
                 &rec[g[3] as usize],
             ];
+            // straight into the pair cache's row (no block buffer to copy)
             sums.add(kern, h, corrected, diffusion, &xi4, r)
-                .store(&mut fs[k..]);
+                .store(&mut cf[k_out + k..]);
             k += LANES;
         }
         let tail = groups.remainder();
         if !tail.is_empty() {
             let p = |l: usize| tail.get(l).map_or(&pad, |&j| &rec[j as usize]);
             let r = [p(0), p(1), p(2), p(3)];
-            sums.add(kern, h, corrected, diffusion, &xi4, r)
-                .store(&mut fs[k..]);
+            // the padded lanes are not stored: the row may end here
+            let fm = sums.add(kern, h, corrected, diffusion, &xi4, r).to_array();
+            for (l, &f) in fm.iter().enumerate().take(tail.len()) {
+                cf[k_out + k + l] = f;
+            }
         }
-        cf[k_out..k_out + n].copy_from_slice(&fs[..n]);
         k_out += n;
     }
     let mut g = [0.0f64; 9];
@@ -1063,6 +1086,110 @@ mod tests {
             for c in 0..9 {
                 assert_eq!(g2[c].to_bits(), g[c].to_bits());
                 assert_eq!(b2[c].to_bits(), b[c].to_bits());
+            }
+        }
+    }
+
+    /// The support test in lanes (four candidates at a time, the rest of a
+    /// block one by one) keeps exactly the pairs of the scalar test `r^2 <
+    /// support^2`, in the row's order, with the scalar `m_j F(r_ij)`, for
+    /// rows of every length around the lane and block sizes (tails of 0-3
+    /// candidates, a second block), candidates exactly at the support
+    /// (excluded) and a NaN position (excluded); the AVX2 build the same.
+    #[test]
+    fn support_test_in_lanes_keeps_the_scalar_pairs_in_order() {
+        let kern = QuinticSpline;
+        let h = 1.0e-3;
+        let supp = kern.support(h);
+        // particle 0 at the origin, then candidates: a pseudo-random cloud
+        // out to 1.3 supports, every 7th exactly at the support on an axis
+        let mut x: Vec<V3> = vec![[0.0; 3]];
+        let mut s = 12345u64;
+        let mut u = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 1..200 {
+            x.push(match k % 7 {
+                0 => [0.0, -supp, 0.0],
+                3 => [supp, 0.0, 0.0],
+                _ => [0.75 * supp * u(), 0.75 * supp * u(), 0.75 * supp * u()],
+            });
+        }
+        x[50] = [f64::NAN, 0.0, 0.0];
+        let n = x.len();
+        let v: Vec<V3> = (0..n).map(|k| [k as f64, -1.0, 0.5]).collect();
+        let mass: Vec<f64> = (0..n).map(|k| 1e-6 * (1.0 + 0.01 * k as f64)).collect();
+        let rho = vec![917.0; n];
+        let mut rec = Vec::new();
+        pack_records(&x, &v, &mass, &rho, &mut rec);
+        for len in (0..=9).chain([63, 64, 65, 66, 67, 68, 127, 128, 131, 199]) {
+            // a row in a scrambled order (the test must not rely on sorting)
+            let row: Vec<u32> = (0..len as u32).map(|k| 1 + (k * 37) % 199).collect();
+            let want: Vec<u32> = row
+                .iter()
+                .copied()
+                .filter(|&j| {
+                    let d = x[j as usize];
+                    d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < supp * supp
+                })
+                .collect();
+            let run = |avx: bool| {
+                let (mut cj, mut cf) = (vec![0u32; 200], vec![0.0f64; 200]);
+                let k = if avx {
+                    #[cfg(target_arch = "x86_64")]
+                    {
+                        // SAFETY: called only after AVX2 was detected
+                        unsafe {
+                            rates_row_avx2(
+                                kern,
+                                h,
+                                supp * supp,
+                                false,
+                                false,
+                                0,
+                                &rec,
+                                &row,
+                                &mut cj,
+                                &mut cf,
+                            )
+                        }
+                        .0
+                    }
+                    #[cfg(not(target_arch = "x86_64"))]
+                    unreachable!()
+                } else {
+                    rates_row::<_, F4>(
+                        kern,
+                        h,
+                        supp * supp,
+                        false,
+                        false,
+                        0,
+                        &rec,
+                        &row,
+                        &mut cj,
+                        &mut cf,
+                    )
+                    .0
+                };
+                (k, cj, cf)
+            };
+            let mut runs = vec![run(false)];
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                runs.push(run(true));
+            }
+            for (k, cj, cf) in runs {
+                assert_eq!(&cj[..k], &want[..], "row of {len}");
+                for (q, &j) in want.iter().enumerate() {
+                    let d = [-x[j as usize][0], -x[j as usize][1], -x[j as usize][2]];
+                    let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                    let f = kern.grad_factor(r, h) * mass[j as usize];
+                    assert_eq!(cf[q].to_bits(), f.to_bits(), "row of {len}, pair {q}");
+                }
             }
         }
     }
