@@ -43,6 +43,18 @@ use serde::{Deserialize, Serialize};
 pub struct UlConfig {
     /// FB81 hourglass stiffness coefficient `kappa` (dimensionless, > 0).
     pub hourglass: f64,
+    /// `kappa` of the elements whose material point has failed (opt-in;
+    /// `None`, the default: the same `kappa` as the intact ones). The
+    /// stiffness scales with the intact `K + 4G/3` in every element, so a
+    /// failed, pressure-only element keeps a resistance to its
+    /// non-uniform (hourglass) deformation that its material does not
+    /// have (docs/solid-phase.md section 13); `Some(0.0)` removes it (and
+    /// the quarter stone's mesh inverts at 22 us: a pressure-only element
+    /// has no other resistance to its hourglass modes). When
+    /// `kappa_failed < kappa` an element's stored hourglass stress is
+    /// scaled by `kappa_failed / kappa` when it fails.
+    #[serde(default)]
+    pub hourglass_failed: Option<f64>,
     /// Bulk viscosity.
     pub bulk_viscosity: BulkViscosity,
     /// Time-step safety factor on the element stable step, in (0, 1].
@@ -65,6 +77,7 @@ impl Default for UlConfig {
     fn default() -> Self {
         UlConfig {
             hourglass: 0.1,
+            hourglass_failed: None,
             bulk_viscosity: BulkViscosity::ABAQUS,
             dt_safety: 0.6,
             wall: WallContact::Kinematic,
@@ -78,6 +91,11 @@ impl UlConfig {
             |field: &str, value: f64, allowed: &str| Err(FeError::range(field, value, allowed));
         if !(self.hourglass.is_finite() && self.hourglass >= 0.0 && self.hourglass <= 1.0) {
             return bad("hourglass", self.hourglass, "0 <= kappa <= 1");
+        }
+        if let Some(kf) = self.hourglass_failed {
+            if !(kf.is_finite() && (0.0..=1.0).contains(&kf)) {
+                return bad("hourglass_failed", kf, "0 <= kappa_failed <= 1");
+            }
         }
         let bv = self.bulk_viscosity;
         if !(bv.linear.is_finite() && (0.0..=1.0).contains(&bv.linear)) {
@@ -477,6 +495,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
         {
             let model = &self.model;
             let (khg, bulk) = (self.cfg.hourglass, self.cfg.bulk_viscosity);
+            let khg_f = self.cfg.hourglass_failed.unwrap_or(khg);
             let (xh, xm, v) = (&self.xh, &self.xm, &self.v);
             self.elements
                 .par_iter()
@@ -493,7 +512,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                         ve[k] = v[n];
                     }
                     let was = st.mat.failed;
-                    let ev = element_step(model, el, khg, bulk, &xmid, &xn, &ve, dt, st);
+                    let ev = element_step(model, el, (khg, khg_f), bulk, &xmid, &xn, &ve, dt, st);
                     *fb = ev.f;
                     *out = ElemOut {
                         dt: ev.dt_crit,

@@ -264,12 +264,17 @@ pub struct UlEval {
 /// velocities. Updates the state and returns the internal forces at the
 /// end of the step. When the new geometry has inverted (`min_jacobian <=
 /// 0`) the state is left unchanged and the forces are zero: the caller
-/// ends the run (the mesh is too distorted to continue).
+/// ends the run (the mesh is too distorted to continue). `kappa_hg` is the
+/// hourglass stiffness coefficient of the intact and of the failed material
+/// point (`(kappa, kappa)`: the same in both, the default of
+/// [`crate::impact::UlConfig`]); when the point fails in this step with
+/// `kappa_failed < kappa` its stored hourglass stress is scaled by
+/// `kappa_failed / kappa`.
 #[inline]
 pub fn element_step<M: ConstitutiveModel>(
     model: &M,
     el: &UlElement,
-    kappa_hg: f64,
+    kappa_hg: (f64, f64),
     bulk: BulkViscosity,
     x_mid: &Nodes,
     x_new: &Nodes,
@@ -291,8 +296,25 @@ pub fn element_step<M: ConstitutiveModel>(
     let vol = g_new.volume;
     let rho0 = model.rho0();
     let rho = rho0 * el.v0 / vol;
+    let was_failed = st.mat.failed;
     let diss = model.update(rho, &l, dt, &mut st.mat);
     st.dissipated += diss * vol;
+    let (kappa_intact, kappa_failed) = kappa_hg;
+    let kappa_hg = if st.mat.failed {
+        kappa_failed
+    } else {
+        kappa_intact
+    };
+    if st.mat.failed && !was_failed && kappa_failed < kappa_intact {
+        // a softer failed element: its stored hourglass stress follows the
+        // stiffness (the secant reading, `Q = kappa_failed ...`); the
+        // energy it held stays booked in `hourglass_work`, as released. A
+        // stiffer one keeps its `Q` (scaling it up would create energy).
+        let f = kappa_failed / kappa_intact;
+        for q in st.q_hg.iter_mut().flatten() {
+            *q *= f;
+        }
+    }
     // the pressure this density means (before a failure cut-off)
     let p_kin = materials::pressure(model.bulk_modulus(), rho0, rho);
     st.p_low = st.p_low.min(p_kin);
@@ -447,7 +469,7 @@ mod tests {
         let ev = element_step(
             &mat,
             &el,
-            0.1,
+            (0.1, 0.1),
             BulkViscosity::NONE,
             &xm,
             &xn,
@@ -465,6 +487,104 @@ mod tests {
         for i in 0..3 {
             let s: f64 = (0..8).map(|n| ev.f[n][i]).sum();
             assert!(s.abs() < 1e-10 * fmax, "net force {s:e}");
+        }
+    }
+
+    /// The hourglass stiffness of failed elements (`UlConfig::
+    /// hourglass_failed`, docs/solid-phase.md section 13): a failed
+    /// Tippmann element (pressure only, no shear) deformed in a pure
+    /// hourglass mode (`v_x` ~ `eta zeta` on a cube: no volume change, no
+    /// one-point strain rate) resists only through the hourglass stiffness;
+    /// with `kappa_failed = 0` it has no force at all, an intact element
+    /// keeps its resistance, and an element that fails in the step scales
+    /// its stored hourglass stress down with a softer `kappa_failed` (never
+    /// up).
+    #[test]
+    fn failed_elements_can_drop_the_hourglass_stiffness() {
+        use materials::{IceModel, Tippmann};
+        let mat = Tippmann::new(&IceModel::default());
+        let mut x = [[0.0; 3]; 8];
+        let mut v = [[0.0; 3]; 8];
+        for n in 0..8 {
+            for i in 0..3 {
+                x[n][i] = 0.5e-3 * XI[n][i];
+            }
+            v[n][0] = 1.0 * XI[n][1] * XI[n][2];
+        }
+        let el = UlElement {
+            nodes: [0; 8],
+            v0: Gradient::new(&x).volume,
+        };
+        let dt = 1e-8;
+        let (mut xm, mut xn) = (x, x);
+        for n in 0..8 {
+            for i in 0..3 {
+                xm[n][i] += 0.5 * dt * v[n][i];
+                xn[n][i] += dt * v[n][i];
+            }
+        }
+        let fmax = |kappa: (f64, f64), failed: bool| {
+            let mut st = UlState::default();
+            st.mat.failed = failed;
+            let ev = element_step(
+                &mat,
+                &el,
+                kappa,
+                BulkViscosity::NONE,
+                &xm,
+                &xn,
+                &v,
+                dt,
+                &mut st,
+            );
+            ev.f.iter().flatten().fold(0.0f64, |m, f| m.max(f.abs()))
+        };
+        let with = fmax((0.1, 0.1), true);
+        assert!(
+            with > 1e-3,
+            "hourglass force of the failed element {with:e} N"
+        );
+        let without = fmax((0.1, 0.0), true);
+        assert!(
+            without < 1e-9 * with,
+            "kappa_failed = 0: {without:e} against {with:e} N"
+        );
+        let intact = fmax((0.1, 0.0), false);
+        assert!(
+            intact > 0.5 * with,
+            "the intact element keeps its hourglass force: {intact:e} against {with:e} N"
+        );
+        // an element failing in the step (hydrostatic stretch past p_max)
+        // with a stored hourglass stress
+        let stretch = 2.0 * IceModel::default().p_max / mat.bulk_modulus();
+        let mut xs = x;
+        for n in 0..8 {
+            for i in 0..3 {
+                xs[n][i] *= 1.0 + stretch;
+            }
+        }
+        // (kappa_failed, the stored Q after the step: secant-scaled when
+        // softer, kept when equal or stiffer)
+        for (kf, stored) in [(0.1, 1.0), (0.0, 0.0), (0.05, 0.5), (0.5, 1.0)] {
+            let mut st = UlState::default();
+            st.q_hg[0][0] = 1.0;
+            element_step(
+                &mat,
+                &el,
+                (0.1, kf),
+                BulkViscosity::NONE,
+                &xs,
+                &xs,
+                &[[0.0; 3]; 8],
+                dt,
+                &mut st,
+            );
+            assert!(st.mat.failed, "the stretched element fails");
+            assert!(
+                (st.q_hg[0][0] - stored).abs() < 1e-12,
+                "kappa_failed {kf}: stored Q {} against {stored}",
+                st.q_hg[0][0]
+            );
         }
     }
 
@@ -520,7 +640,7 @@ mod tests {
             element_step(
                 &mat,
                 &el,
-                0.1,
+                (0.1, 0.1),
                 BulkViscosity::NONE,
                 &xm,
                 &xn,

@@ -284,6 +284,9 @@ enum Cmd {
         /// FB hourglass stiffness coefficient.
         #[arg(long, default_value_t = 0.1)]
         hourglass: f64,
+        /// Hourglass stiffness coefficient of failed elements (default: --hourglass's; docs/solid-phase.md section 13).
+        #[arg(long, value_name = "K")]
+        hourglass_failed: Option<f64>,
         /// Bulk viscosity b1,b2 (Abaqus form; 0,0 = none, the reference's setting).
         #[arg(long, value_name = "B1,B2", default_value = "0.06,1.2")]
         bulk_viscosity: String,
@@ -718,6 +721,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
             end_time,
             dt_out,
             hourglass,
+            hourglass_failed,
             bulk_viscosity,
         } => {
             let sc = Scenario::load(&scenario, &set.overrides()?)?;
@@ -737,6 +741,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 end_time_s: end_time,
                 dt_out_s: dt_out,
                 hourglass,
+                hourglass_failed,
                 bulk_viscosity: (bv[0], bv[1]),
             };
             let s = hail::solid_fe::run_solid_fe(&sc, &opt, &out)

@@ -40,6 +40,9 @@ pub struct SolidFeOptions {
     pub dt_out_s: f64,
     /// Hourglass coefficient.
     pub hourglass: f64,
+    /// Hourglass coefficient of failed elements (`None`: `hourglass`, the
+    /// default; docs/solid-phase.md section 13).
+    pub hourglass_failed: Option<f64>,
     /// Bulk viscosity `b1, b2`.
     pub bulk_viscosity: (f64, f64),
 }
@@ -52,6 +55,7 @@ impl Default for SolidFeOptions {
             end_time_s: 5e-5,
             dt_out_s: 1e-6,
             hourglass: u.hourglass,
+            hourglass_failed: u.hourglass_failed,
             bulk_viscosity: (u.bulk_viscosity.linear, u.bulk_viscosity.quadratic),
         }
     }
@@ -178,6 +182,7 @@ pub fn impact_config(sc: &Scenario, opt: &SolidFeOptions) -> ImpactConfig {
         dt_out: opt.dt_out_s,
         solver: UlConfig {
             hourglass: opt.hourglass,
+            hourglass_failed: opt.hourglass_failed,
             bulk_viscosity: BulkViscosity {
                 linear: opt.bulk_viscosity.0,
                 quadratic: opt.bulk_viscosity.1,
