@@ -51,13 +51,15 @@
 //! (SPH 0.627 at 0.926 mm quarter, FE 0.509 / 0.445 at n = 32 / 40) does
 //! not agree either. So the test stays ignored.
 //!
-//! After 20 us the inviscid FE reference is its hourglass control's
-//! (docs/solid-phase.md section 13): with `kappa = 0.02` instead of 0.1
-//! the quarter n = 32 stone fails 0.973 / 0.994 at 30 / 40 us with 5.7-5.8
-//! kN (default 0.814 / 0.905, 10.9-11.3 kN), as the SPH at 0.926 mm
-//! quarter does (0.937 / 0.987, 5.2-5.9 kN): the FE's one-point
-//! hexahedra keep an elastic hourglass resistance in failed and yielding
-//! elements that the reference's ice does not have.
+//! After 20 us the inviscid FE reference depends on its hourglass
+//! control and on its mesh (docs/solid-phase.md section 13): with `kappa =
+//! 0.02` instead of 0.1 the quarter n = 32 stone fails 0.973 / 0.994 at 30
+//! / 40 us with 5.7-5.8 kN (default 0.814 / 0.905, 10.9-11.3 kN), as the
+//! SPH at 0.926 mm quarter does (0.937 / 0.987, 5.2-5.9 kN), but at n = 48
+//! the same `kappa` gives 0.872 / 0.968 with 12.2 / 9.6 kN: the FE's
+//! one-point hexahedra keep an elastic hourglass resistance in failed and
+//! yielding elements that the reference's ice does not have, and the FE
+//! is converged in neither after 20 us.
 //!
 //! On the mirror rigid wall (`contact.wall = "mirror"`, ghost images across
 //! z = 0 with a backstop at dx/4; docs/solid-phase.md section 8, measured
