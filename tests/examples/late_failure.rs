@@ -89,6 +89,24 @@ impl Record {
     fn end(&self) -> f64 {
         self.force.len() as f64 * DT
     }
+
+    /// Book sample `k` (time `k DT`), given the states at the sample before
+    /// (`prev`) and now: each point that has failed since, with its state
+    /// on either side, and the states at the next of [`SNAP_US`].
+    fn sample(&mut self, k: usize, prev: &[State], now: &[State]) {
+        let t = k as f64 * DT;
+        for (p, st) in now.iter().enumerate() {
+            if st.failed && self.t_fail[p].is_infinite() {
+                self.t_fail[p] = t;
+                self.before[p] = prev[p];
+                self.after[p] = *st;
+            }
+        }
+        let next = self.snaps.len();
+        if next < SNAP_US.len() && (t * 1e6 - SNAP_US[next]).abs() < 1e-6 {
+            self.snaps.push(now.to_vec());
+        }
+    }
 }
 
 fn bin_of(c: [f64; 3]) -> usize {
@@ -203,7 +221,6 @@ fn sph(dx: f64, t_end: f64) -> Record {
     let steps = (t_end / DT).round() as usize;
     // the last sample's states, by id
     let mut prev: Vec<State> = vec![State::default(); n];
-    let mut snap_k = 0;
     for k in 0..=steps {
         if k > 0 {
             sim.begin_window(None);
@@ -214,18 +231,8 @@ fn sph(dx: f64, t_end: f64) -> Record {
         for i in 0..n {
             now[sim.particles.id[i] as usize] = state(&sim, i);
         }
-        for id in 0..n {
-            if now[id].failed && rec.t_fail[id].is_infinite() {
-                rec.t_fail[id] = k as f64 * DT;
-                rec.before[id] = prev[id];
-                rec.after[id] = now[id];
-            }
-        }
+        rec.sample(k, &prev, &now);
         prev = now;
-        if snap_k < SNAP_US.len() && (k as f64 * DT * 1e6 - SNAP_US[snap_k]).abs() < 1e-6 {
-            rec.snaps.push(prev.clone());
-            snap_k += 1;
-        }
     }
     eprintln!(
         "SPH dx {:.3} mm quarter: {n} particles, sphere contact at {:.2} us",
@@ -332,7 +339,6 @@ fn fe(n_div: usize, t_end: f64) -> Record {
     };
     let steps = (t_end / DT).round() as usize;
     let mut prev: Vec<State> = states(&s);
-    let mut snap_k = 0;
     for k in 1..=steps {
         let imp0 = s.wall_impulse;
         if let Advance::Distorted { time, element } = s.advance_to(k as f64 * DT).unwrap() {
@@ -341,18 +347,8 @@ fn fe(n_div: usize, t_end: f64) -> Record {
         }
         rec.force.push(4.0 * (s.wall_impulse - imp0) / DT);
         let now = states(&s);
-        for e in 0..ne {
-            if now[e].failed && rec.t_fail[e].is_infinite() {
-                rec.t_fail[e] = k as f64 * DT;
-                rec.before[e] = prev[e];
-                rec.after[e] = now[e];
-            }
-        }
+        rec.sample(k, &prev, &now);
         prev = now;
-        if snap_k < SNAP_US.len() && (k as f64 * DT * 1e6 - SNAP_US[snap_k]).abs() < 1e-6 {
-            rec.snaps.push(prev.clone());
-            snap_k += 1;
-        }
         if k % 25 == 0 {
             // work done on the hourglass resistance (J, whole stone) by the
             // elements failed now and by the intact ones, against the
