@@ -321,16 +321,14 @@ pub(super) fn initialise(
         exec.watch(r);
     }
 
-    let max_step = units
-        .target
-        .and_then(|t| exec.var_ref(t, vars::MAX_COMMUNICATION_STEP).ok());
-    if let Some(r) = max_step {
-        exec.watch(r);
-    }
-
     exec.initialize(0, Some(f.run.end_time_s)).map_err(input)?;
-    if let Some(r) = max_step {
-        check_coupling_step(case, scenario, exec.value(r).scalar())?;
+    // a scalar output of the target, so watched above with the others
+    if let Some((_, r)) = target_refs
+        .scalars
+        .iter()
+        .find(|(n, _)| n == vars::MAX_COMMUNICATION_STEP)
+    {
+        check_coupling_step(case, scenario, exec.value(*r).scalar())?;
     }
     let counts = Counts {
         particles: count(particles_ref, &exec),
