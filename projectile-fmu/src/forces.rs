@@ -1136,32 +1136,29 @@ mod tests {
                     d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < supp * supp
                 })
                 .collect();
-            let run = |avx: bool| {
+            // the portable build, and the AVX2 one where the CPU has it
+            type Row = unsafe fn(
+                QuinticSpline,
+                f64,
+                f64,
+                bool,
+                bool,
+                usize,
+                &[PairRecord],
+                &[u32],
+                &mut [u32],
+                &mut [f64],
+            ) -> (usize, f64, [f64; 9], [f64; 9], f64);
+            let mut builds: Vec<Row> = vec![rates_row::<QuinticSpline, F4>];
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2") {
+                builds.push(rates_row_avx2::<QuinticSpline>);
+            }
+            let runs = builds.into_iter().map(|f| {
                 let (mut cj, mut cf) = (vec![0u32; 200], vec![0.0f64; 200]);
-                let k = if avx {
-                    #[cfg(target_arch = "x86_64")]
-                    {
-                        // SAFETY: called only after AVX2 was detected
-                        unsafe {
-                            rates_row_avx2(
-                                kern,
-                                h,
-                                supp * supp,
-                                false,
-                                false,
-                                0,
-                                &rec,
-                                &row,
-                                &mut cj,
-                                &mut cf,
-                            )
-                        }
-                        .0
-                    }
-                    #[cfg(not(target_arch = "x86_64"))]
-                    unreachable!()
-                } else {
-                    rates_row::<_, F4>(
+                // SAFETY: the AVX2 build is listed only after AVX2 was detected
+                let k = unsafe {
+                    f(
                         kern,
                         h,
                         supp * supp,
@@ -1173,15 +1170,10 @@ mod tests {
                         &mut cj,
                         &mut cf,
                     )
-                    .0
-                };
+                }
+                .0;
                 (k, cj, cf)
-            };
-            let mut runs = vec![run(false)];
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx2") {
-                runs.push(run(true));
-            }
+            });
             for (k, cj, cf) in runs {
                 assert_eq!(&cj[..k], &want[..], "row of {len}");
                 for (q, &j) in want.iter().enumerate() {
