@@ -378,6 +378,19 @@ mod tests {
     use super::*;
     use materials::Elastic;
 
+    /// The mid-step and the end-of-step positions of nodes at `x` moving
+    /// at `v` over `dt` (the geometries [`element_step`] takes).
+    fn advanced(x: &Nodes, v: &Nodes, dt: f64) -> (Nodes, Nodes) {
+        let (mut xm, mut xn) = (*x, *x);
+        for n in 0..8 {
+            for i in 0..3 {
+                xm[n][i] += 0.5 * dt * v[n][i];
+                xn[n][i] += dt * v[n][i];
+            }
+        }
+        (xm, xn)
+    }
+
     fn distorted() -> Nodes {
         let mut x = [[0.0; 3]; 8];
         for (n, c) in XI.iter().enumerate() {
@@ -454,18 +467,7 @@ mod tests {
         };
         let mut st = UlState::default();
         let dt = 1e-9;
-        let mut xn = x;
-        for n in 0..8 {
-            for i in 0..3 {
-                xn[n][i] += dt * v[n][i];
-            }
-        }
-        let mut xm = x;
-        for n in 0..8 {
-            for i in 0..3 {
-                xm[n][i] += 0.5 * dt * v[n][i];
-            }
-        }
+        let (xm, xn) = advanced(&x, &v, dt);
         let ev = element_step(
             &mat,
             &el,
@@ -516,13 +518,7 @@ mod tests {
             v0: Gradient::new(&x).volume,
         };
         let dt = 1e-8;
-        let (mut xm, mut xn) = (x, x);
-        for n in 0..8 {
-            for i in 0..3 {
-                xm[n][i] += 0.5 * dt * v[n][i];
-                xn[n][i] += dt * v[n][i];
-            }
-        }
+        let (xm, xn) = advanced(&x, &v, dt);
         let fmax = |kappa: (f64, f64), failed: bool| {
             let mut st = UlState::default();
             st.mat.failed = failed;
