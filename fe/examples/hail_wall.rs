@@ -1,6 +1,6 @@
 //! The Tippmann stone on the rigid wall with the FE solid:
 //! `cargo run --release -p fe --example hail_wall -- N T_END_US [key=value ...]`
-//! keys: v (m/s), pmax (Pa), sigma0 (Pa), hg, hgf (hourglass kappa of failed elements), b1, b2, failure (0/1), plasticity (0/1), elastic (1),
+//! keys: v (m/s), pmax (Pa), sigma0 (Pa), hg, hgf (hourglass kappa of failed elements), hgv (viscous hourglass kappa_v of failed elements), b1, b2, failure (0/1), plasticity (0/1), elastic (1),
 //! quarter (1: the quarter stone with two mirror planes), crack (1: `failure_model = "crack-time"`), wall, dtout (us).
 //! Totals (force, energies) are the whole stone's.
 use fe::impact::{run_impact, ImpactConfig};
@@ -26,6 +26,7 @@ fn main() {
             "sigma0" => ice.sigma0 = x,
             "hg" => cfg.solver.hourglass = x,
             "hgf" => cfg.solver.hourglass_failed = Some(x),
+            "hgv" => cfg.solver.hourglass_failed_viscous = Some(x),
             "b1" => cfg.solver.bulk_viscosity.linear = x,
             "b2" => cfg.solver.bulk_viscosity.quadratic = x,
             "failure" => ice.failure = x != 0.0,

@@ -55,6 +55,15 @@ pub struct UlConfig {
     /// scaled by `kappa_failed / kappa` when it fails.
     #[serde(default)]
     pub hourglass_failed: Option<f64>,
+    /// Coefficient `kappa_v` of the Flanagan-Belytschko *viscous* hourglass
+    /// form in failed elements (opt-in; `None`, the default: none), added to
+    /// their stiffness form (`hourglass_failed`; `Some(0.0)` there for the
+    /// viscous form alone, the usual choice for fluids): `Q_ia = kappa_v rho
+    /// c V sqrt(B:B) qdot_ia`, [`crate::ul::viscous_hourglass_coefficient`];
+    /// its work is dissipated and booked in the hourglass energy
+    /// (docs/solid-phase.md section 14).
+    #[serde(default)]
+    pub hourglass_failed_viscous: Option<f64>,
     /// Bulk viscosity.
     pub bulk_viscosity: BulkViscosity,
     /// Time-step safety factor on the element stable step, in (0, 1].
@@ -78,6 +87,7 @@ impl Default for UlConfig {
         UlConfig {
             hourglass: 0.1,
             hourglass_failed: None,
+            hourglass_failed_viscous: None,
             bulk_viscosity: BulkViscosity::ABAQUS,
             dt_safety: 0.6,
             wall: WallContact::Kinematic,
@@ -95,6 +105,11 @@ impl UlConfig {
         if let Some(kf) = self.hourglass_failed {
             if !(kf.is_finite() && (0.0..=1.0).contains(&kf)) {
                 return bad("hourglass_failed", kf, "0 <= kappa_failed <= 1");
+            }
+        }
+        if let Some(kv) = self.hourglass_failed_viscous {
+            if !(kv.is_finite() && (0.0..=4.0).contains(&kv)) {
+                return bad("hourglass_failed_viscous", kv, "0 <= kappa_v <= 4");
             }
         }
         let bv = self.bulk_viscosity;
@@ -496,6 +511,7 @@ impl<M: ConstitutiveModel> UlSolid<M> {
             let model = &self.model;
             let (khg, bulk) = (self.cfg.hourglass, self.cfg.bulk_viscosity);
             let khg_f = self.cfg.hourglass_failed.unwrap_or(khg);
+            let khg_v = self.cfg.hourglass_failed_viscous.unwrap_or(0.0);
             let (xh, xm, v) = (&self.xh, &self.xm, &self.v);
             self.elements
                 .par_iter()
@@ -512,7 +528,18 @@ impl<M: ConstitutiveModel> UlSolid<M> {
                         ve[k] = v[n];
                     }
                     let was = st.mat.failed;
-                    let ev = element_step(model, el, (khg, khg_f), bulk, &xmid, &xn, &ve, dt, st);
+                    let ev = element_step(
+                        model,
+                        el,
+                        (khg, khg_f),
+                        khg_v,
+                        bulk,
+                        &xmid,
+                        &xn,
+                        &ve,
+                        dt,
+                        st,
+                    );
                     *fb = ev.f;
                     *out = ElemOut {
                         dt: ev.dt_crit,

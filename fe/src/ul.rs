@@ -216,6 +216,29 @@ pub fn node_volumes(x: &Nodes) -> Result<([f64; 8], f64), String> {
     Ok((nv, vol))
 }
 
+/// Coefficient `c_v` (kg/s) of the Flanagan-Belytschko viscous hourglass
+/// resistance `Q_ia = c_v qdot_ia`, `qdot_ia = v_iI gamma_aI`, `f_iI +=
+/// Q_ia gamma_aI` (FB81, viscous hourglass control; LS-DYNA's IHQ = 2-3,
+/// the form explicit codes use for fluids, Hallquist, LS-DYNA Theory
+/// Manual, "Hourglass control"): the hourglass force is proportional to the
+/// hourglass *velocity*, scaled with `rho c` and the element's size as the
+/// stiffness form `k = kappa (K + 4G/3) V B_jJ B_jJ` is:
+///
+/// `c_v = kappa_v rho c V sqrt(B_jJ B_jJ)`,
+///
+/// i.e. `2 sqrt(k m)` of a mode of stiffness `k` at `kappa = kappa_v^2 / 4`
+/// and modal mass `m = rho V`: `kappa_v` is twice the damping ratio of a
+/// hourglass mode whose stiffness would be `kappa = 1`. With `gamma` of
+/// FB81 eq. 32 (the `1/8` included) and a cube of side `h` (`V sqrt(B:B)` =
+/// `1.225 h^2`) LS-DYNA's `a_h = QH rho c V^(2/3) / 4` on its `+-1` base
+/// vectors is `kappa_v = 16 QH / 1.225 = 13.06 QH` (its default `QH` = 0.1:
+/// `kappa_v` = 1.31). `c` is the element's dilatational wave speed, as in
+/// the stiffness form.
+#[inline]
+pub fn viscous_hourglass_coefficient(kappa_v: f64, rho: f64, c: f64, vol: f64, bb: f64) -> f64 {
+    kappa_v * rho * c * vol * bb.sqrt()
+}
+
 /// Per-element state of the updated-Lagrangian element.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct UlState {
@@ -226,7 +249,8 @@ pub struct UlState {
     /// Energy the material dissipated (plastic work and elastic energy
     /// released at failure), J.
     pub dissipated: f64,
-    /// Work done on the hourglass resistance (J).
+    /// Work done on the hourglass resistance (J): the stiffness form's
+    /// (stored and released) and the viscous form's (dissipated).
     pub hourglass_work: f64,
     /// Work done on the bulk viscosity (J), >= 0.
     pub viscous_work: f64,
@@ -269,12 +293,17 @@ pub struct UlEval {
 /// point (`(kappa, kappa)`: the same in both, the default of
 /// [`crate::impact::UlConfig`]); when the point fails in this step with
 /// `kappa_failed < kappa` its stored hourglass stress is scaled by
-/// `kappa_failed / kappa`.
+/// `kappa_failed / kappa`. `kappa_viscous` is the coefficient of the
+/// viscous hourglass form in failed elements ([`viscous_hourglass_coefficient`];
+/// 0, the default of [`crate::impact::UlConfig`]: none), added to their
+/// stiffness form.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub fn element_step<M: ConstitutiveModel>(
     model: &M,
     el: &UlElement,
     kappa_hg: (f64, f64),
+    kappa_viscous: f64,
     bulk: BulkViscosity,
     x_mid: &Nodes,
     x_new: &Nodes,
@@ -364,7 +393,30 @@ pub fn element_step<M: ConstitutiveModel>(
         }
     }
     // stable step with the bulk-viscosity correction (Abaqus manual)
-    let dt_crit = bulk.stable_step(c, lc, trd);
+    let mut dt_crit = bulk.stable_step(c, lc, trd);
+    // FB81 viscous hourglass in failed elements (opt-in): `Q_ia = c_v
+    // qdot_ia`, a force on the hourglass velocity alone, no stored stress
+    if st.mat.failed && kappa_viscous > 0.0 {
+        let gam = g_new.gamma(x_new);
+        let cv = viscous_hourglass_coefficient(kappa_viscous, rho, c, vol, g_new.bb());
+        for al in 0..4 {
+            for i in 0..3 {
+                let mut qd = 0.0;
+                for n in 0..8 {
+                    qd += v[n][i] * gam[al][n];
+                }
+                let q = cv * qd;
+                // dissipated: Q qdot dt >= 0
+                st.hourglass_work += q * qd * dt;
+                for n in 0..8 {
+                    f[n][i] += q * gam[al][n];
+                }
+            }
+        }
+        // the lagged-velocity damping of a mode of modal mass rho V is
+        // stable for dt c_v / (rho V) < 2; keep a factor 2 on it
+        dt_crit = dt_crit.min(rho * vol / cv);
+    }
     UlEval {
         f,
         volume: vol,
@@ -472,6 +524,7 @@ mod tests {
             &mat,
             &el,
             (0.1, 0.1),
+            0.0,
             BulkViscosity::NONE,
             &xm,
             &xn,
@@ -526,6 +579,7 @@ mod tests {
                 &mat,
                 &el,
                 kappa,
+                0.0,
                 BulkViscosity::NONE,
                 &xm,
                 &xn,
@@ -568,6 +622,7 @@ mod tests {
                 &mat,
                 &el,
                 (0.1, kf),
+                0.0,
                 BulkViscosity::NONE,
                 &xs,
                 &xs,
@@ -582,6 +637,222 @@ mod tests {
                 st.q_hg[0][0]
             );
         }
+    }
+
+    /// The viscous hourglass form of failed elements
+    /// (`UlConfig::hourglass_failed_viscous`, docs/solid-phase.md section
+    /// 14), on a failed Tippmann element (pressure only) with no stiffness
+    /// form (`kappa_failed = 0`): in a pure hourglass mode (`v_x = a eta
+    /// zeta` on a cube) the force is `c_v a gamma_I` with `c_v = kappa_v rho
+    /// c V sqrt(B:B)` recomputed by hand (`B:B = 1.5 / h^2` for a cube of
+    /// side `h`), doubles when the rate doubles, and is zero at zero rate
+    /// however far the element is distorted in that mode or whatever
+    /// hourglass stress it stored; a linear velocity field and a rigid
+    /// rotation on a distorted element get none (the forces are those
+    /// without it, bit for bit, and no work is booked); an intact element
+    /// is unaffected, bit for bit; the booked work is the viscous force
+    /// times the velocity, summed over steps, and is positive.
+    #[test]
+    fn viscous_hourglass_of_failed_elements_acts_on_the_rate_only() {
+        use materials::{IceModel, Tippmann};
+        let mat = Tippmann::new(&IceModel::default());
+        let h = 1e-3;
+        let kv = 1.0;
+        let cube: Nodes = std::array::from_fn(|n| std::array::from_fn(|i| 0.5 * h * XI[n][i]));
+        let mode =
+            |a: f64| -> Nodes { std::array::from_fn(|n| [a * XI[n][1] * XI[n][2], 0.0, 0.0]) };
+        let el = UlElement {
+            nodes: [0; 8],
+            v0: h * h * h,
+        };
+        let dt = 1e-10;
+        let step = |x: &Nodes, v: &Nodes, kv: f64, failed: bool, st: &mut UlState| {
+            st.mat.failed |= failed;
+            let (xm, xn) = advanced(x, v, dt);
+            element_step(
+                &mat,
+                &el,
+                (0.1, 0.0),
+                kv,
+                BulkViscosity::NONE,
+                &xm,
+                &xn,
+                v,
+                dt,
+                st,
+            )
+        };
+        // the expected force: c_v a / 8 on every node, sign of h_1
+        let rho = mat.rho0();
+        let c = ((mat.bulk_modulus() + 4.0 / 3.0 * mat.shear_modulus()) / rho).sqrt();
+        let cv = kv * rho * c * h * h * h * 1.5f64.sqrt() / h;
+        let a = 0.5;
+        let f1 = step(&cube, &mode(a), kv, true, &mut UlState::default()).f;
+        let f2 = step(&cube, &mode(2.0 * a), kv, true, &mut UlState::default()).f;
+        for n in 0..8 {
+            let want = cv * a / 8.0 * XI[n][1] * XI[n][2];
+            assert!(
+                (f1[n][0] - want).abs() < 1e-6 * want.abs(),
+                "node {n}: {} against c_v a gamma = {want} N",
+                f1[n][0]
+            );
+            assert!(
+                (f2[n][0] - 2.0 * f1[n][0]).abs() < 1e-6 * f1[n][0].abs(),
+                "doubled rate: {} against 2 x {} N",
+                f2[n][0],
+                f1[n][0]
+            );
+            assert!(f1[n][1].abs() + f1[n][2].abs() < 1e-9 * want.abs());
+        }
+        // zero rate, the element distorted by the mode (10 % of h) and a
+        // stored hourglass stress: no force
+        let mut bent = cube;
+        for n in 0..8 {
+            bent[n][0] += 0.1 * h * XI[n][1] * XI[n][2];
+        }
+        let el_bent = UlElement {
+            nodes: [0; 8],
+            v0: Gradient::new(&bent).volume,
+        };
+        let mut st = UlState::default();
+        st.mat.failed = true;
+        st.q_hg[0][0] = 5.0;
+        let ev = element_step(
+            &mat,
+            &el_bent,
+            (0.1, 0.0),
+            kv,
+            BulkViscosity::NONE,
+            &bent,
+            &bent,
+            &[[0.0; 3]; 8],
+            dt,
+            &mut st,
+        );
+        let fmax = ev.f.iter().flatten().fold(0.0f64, |m, f| m.max(f.abs()));
+        assert!(
+            fmax < 1e-9 * cv * a,
+            "zero rate: force {fmax:e} N (at rate a: {:e} N)",
+            cv * a / 8.0
+        );
+        assert_eq!(st.hourglass_work, 0.0);
+        // linear field and rigid rotation on a distorted element: the same
+        // forces as without the viscous form, no work
+        let x = distorted();
+        let el_d = UlElement {
+            nodes: [0; 8],
+            v0: Gradient::new(&x).volume,
+        };
+        let lin = [[0.3, -1.2, 0.7], [2.1, 0.4, -0.5], [-0.9, 1.6, -0.8]];
+        let w = [
+            [0.0, -800.0, -500.0],
+            [800.0, 0.0, -300.0],
+            [500.0, 300.0, 0.0],
+        ];
+        for grad in [lin, w] {
+            let v: Nodes = std::array::from_fn(|n| {
+                std::array::from_fn(|i| 1.0 + (0..3).map(|j| grad[i][j] * x[n][j]).sum::<f64>())
+            });
+            let (xm, xn) = advanced(&x, &v, dt);
+            let run = |kv: f64| {
+                let mut st = UlState::default();
+                st.mat.failed = true;
+                let ev = element_step(
+                    &mat,
+                    &el_d,
+                    (0.1, 0.0),
+                    kv,
+                    BulkViscosity::NONE,
+                    &xm,
+                    &xn,
+                    &v,
+                    dt,
+                    &mut st,
+                );
+                (ev.f, st.hourglass_work)
+            };
+            let (fa, wa) = run(kv);
+            let (fb, _) = run(0.0);
+            let scale = fb.iter().flatten().fold(0.0f64, |m, f| m.max(f.abs()));
+            for n in 0..8 {
+                for i in 0..3 {
+                    assert!(
+                        (fa[n][i] - fb[n][i]).abs() <= 1e-9 * scale + 1e-12 * cv,
+                        "linear field: viscous hourglass force {:e} N",
+                        fa[n][i] - fb[n][i]
+                    );
+                }
+            }
+            assert!(wa.abs() < 1e-12 * cv * 1e-6, "linear field: work {wa:e} J");
+        }
+        // intact element: bit for bit the same with and without it
+        for v in [mode(a), mode(-3.0)] {
+            let (mut sa, mut sb) = (UlState::default(), UlState::default());
+            let ea = step(&cube, &v, kv, false, &mut sa);
+            let eb = step(&cube, &v, 0.0, false, &mut sb);
+            assert_eq!(ea, eb);
+            assert_eq!(sa, sb);
+        }
+        // booked work = sum of (viscous force . velocity) dt over steps with
+        // changing, general velocities (the two runs share the kinematics;
+        // their difference is the viscous force alone)
+        let (mut sa, mut sb) = (UlState::default(), UlState::default());
+        let mut xs = x;
+        let mut z = 0.37f64;
+        let mut fv = 0.0;
+        for _ in 0..20 {
+            let v: Nodes = std::array::from_fn(|_| {
+                std::array::from_fn(|_| {
+                    z = (z * 977.0 + 0.17).fract();
+                    z - 0.5
+                })
+            });
+            let ea = {
+                sa.mat.failed = true;
+                let (xm, xn) = advanced(&xs, &v, dt);
+                element_step(
+                    &mat,
+                    &el_d,
+                    (0.1, 0.0),
+                    kv,
+                    BulkViscosity::NONE,
+                    &xm,
+                    &xn,
+                    &v,
+                    dt,
+                    &mut sa,
+                )
+            };
+            let eb = {
+                sb.mat.failed = true;
+                let (xm, xn) = advanced(&xs, &v, dt);
+                element_step(
+                    &mat,
+                    &el_d,
+                    (0.1, 0.0),
+                    0.0,
+                    BulkViscosity::NONE,
+                    &xm,
+                    &xn,
+                    &v,
+                    dt,
+                    &mut sb,
+                )
+            };
+            for n in 0..8 {
+                for i in 0..3 {
+                    fv += (ea.f[n][i] - eb.f[n][i]) * v[n][i] * dt;
+                }
+            }
+            xs = advanced(&xs, &v, dt).1;
+        }
+        assert!(sa.hourglass_work > 0.0);
+        assert_eq!(sb.hourglass_work, 0.0);
+        assert!(
+            (sa.hourglass_work - fv).abs() < 1e-9 * fv,
+            "booked {:e} J against the force's work {fv:e} J",
+            sa.hourglass_work
+        );
     }
 
     /// A rigid rotation at constant angular velocity: with the mid-step
@@ -637,6 +908,7 @@ mod tests {
                 &mat,
                 &el,
                 (0.1, 0.1),
+                0.0,
                 BulkViscosity::NONE,
                 &xm,
                 &xn,

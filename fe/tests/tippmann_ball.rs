@@ -261,3 +261,78 @@ fn quarter_stone_is_the_full_stone_to_round_off() {
         }
     }
 }
+
+/// The viscous hourglass form in failed elements (`UlConfig::
+/// hourglass_failed_viscous`, docs/solid-phase.md section 14) on the
+/// inviscid Tippmann quarter stone (n = 12, to 30 us, most of it failed):
+/// the energy balance closes (error under 1e-3 of the initial kinetic
+/// energy and under 2 % of the viscous work booked in the hourglass
+/// energy; measured 1.3e-4, the default's 3.9e-5), that hourglass energy only
+/// grows (a dissipation, where the stiffness form stores and returns), and
+/// the momentum change equals the wall impulse.
+#[test]
+fn viscous_hourglass_of_failed_elements_closes_the_energy_balance() {
+    use fe::impact::{Symmetry, UlConfig};
+    use fe::ul::BulkViscosity;
+    let run = |viscous: bool| {
+        let cfg = ImpactConfig {
+            divisions: 12,
+            t_end: 3e-5,
+            dt_out: 1e-6,
+            symmetry: Symmetry::Quarter,
+            solver: UlConfig {
+                bulk_viscosity: BulkViscosity::NONE,
+                hourglass_failed: viscous.then_some(0.0),
+                hourglass_failed_viscous: viscous.then_some(1.0),
+                ..UlConfig::default()
+            },
+            ..ImpactConfig::default()
+        };
+        run_impact(&cfg, Tippmann::new(&IceModel::default())).unwrap()
+    };
+    let (base, visc) = (run(false), run(true));
+    assert!(visc.ended_early.is_none(), "{:?}", visc.ended_early);
+    let worst = |r: &ImpactRun| {
+        r.samples
+            .iter()
+            .map(|s| s.energies.balance_error().abs())
+            .fold(0.0, f64::max)
+    };
+    let (wb, wv) = (worst(&base), worst(&visc));
+    let last = visc.samples.last().unwrap();
+    println!(
+        "n = 12 quarter, inviscid, 30 us: balance error {wb:.2e} (stiffness) / {wv:.2e} (viscous); \
+         hourglass {:.3} / {:.3} J, failed {:.3} / {:.3}",
+        base.samples.last().unwrap().energies.hourglass,
+        last.energies.hourglass,
+        base.samples.last().unwrap().failed_fraction,
+        last.failed_fraction
+    );
+    assert!(last.failed_fraction > 0.5, "{}", last.failed_fraction);
+    // the booked viscous work is right to 2 % of itself (unbooked, the
+    // balance error would be the whole hourglass energy, 3 % of E0)
+    let booked = last.energies.hourglass;
+    assert!(
+        wv < 1e-3 && wv * last.energies.initial < 0.02 * booked,
+        "balance {wv:e} (default {wb:e}) of {} J against the hourglass energy {booked} J",
+        last.energies.initial
+    );
+    for w in visc.samples.windows(2) {
+        // the intact elements' stiffness form still stores and returns a
+        // little; the failed elements' viscous work dominates the sum
+        assert!(
+            w[1].energies.hourglass >= w[0].energies.hourglass - 1e-4 * last.energies.initial,
+            "hourglass energy fell from {} to {} J at {} us",
+            w[0].energies.hourglass,
+            w[1].energies.hourglass,
+            w[1].time * 1e6
+        );
+    }
+    let p0 = visc.mass * visc.config.velocity;
+    let dp = last.momentum_z - (-p0);
+    assert!(
+        (dp - visc.wall_impulse).abs() < 1e-9 * p0,
+        "momentum change {dp} against impulse {}",
+        visc.wall_impulse
+    );
+}

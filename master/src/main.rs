@@ -287,6 +287,9 @@ enum Cmd {
         /// Hourglass stiffness coefficient of failed elements (default: --hourglass's; docs/solid-phase.md section 13).
         #[arg(long, value_name = "K")]
         hourglass_failed: Option<f64>,
+        /// Viscous (Flanagan-Belytschko) hourglass coefficient kappa_v of failed elements, added to their stiffness form (default: none; with --hourglass-failed 0 the viscous form alone; docs/solid-phase.md section 14).
+        #[arg(long, value_name = "KV")]
+        hourglass_failed_viscous: Option<f64>,
         /// Bulk viscosity b1,b2 (Abaqus form; 0,0 = none, the reference's setting).
         #[arg(long, value_name = "B1,B2", default_value = "0.06,1.2")]
         bulk_viscosity: String,
@@ -722,6 +725,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
             dt_out,
             hourglass,
             hourglass_failed,
+            hourglass_failed_viscous,
             bulk_viscosity,
         } => {
             let sc = Scenario::load(&scenario, &set.overrides()?)?;
@@ -742,6 +746,7 @@ fn real_main(cli: Cli) -> anyhow::Result<u8> {
                 dt_out_s: dt_out,
                 hourglass,
                 hourglass_failed,
+                hourglass_failed_viscous,
                 bulk_viscosity: (bv[0], bv[1]),
             };
             let s = hail::solid_fe::run_solid_fe(&sc, &opt, &out)

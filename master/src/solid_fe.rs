@@ -43,6 +43,9 @@ pub struct SolidFeOptions {
     /// Hourglass coefficient of failed elements (`None`: `hourglass`, the
     /// default; docs/solid-phase.md section 13).
     pub hourglass_failed: Option<f64>,
+    /// Coefficient `kappa_v` of the viscous hourglass form in failed
+    /// elements (`None`: none, the default; docs/solid-phase.md section 14).
+    pub hourglass_failed_viscous: Option<f64>,
     /// Bulk viscosity `b1, b2`.
     pub bulk_viscosity: (f64, f64),
 }
@@ -56,6 +59,7 @@ impl Default for SolidFeOptions {
             dt_out_s: 1e-6,
             hourglass: u.hourglass,
             hourglass_failed: u.hourglass_failed,
+            hourglass_failed_viscous: u.hourglass_failed_viscous,
             bulk_viscosity: (u.bulk_viscosity.linear, u.bulk_viscosity.quadratic),
         }
     }
@@ -183,6 +187,7 @@ pub fn impact_config(sc: &Scenario, opt: &SolidFeOptions) -> ImpactConfig {
         solver: UlConfig {
             hourglass: opt.hourglass,
             hourglass_failed: opt.hourglass_failed,
+            hourglass_failed_viscous: opt.hourglass_failed_viscous,
             bulk_viscosity: BulkViscosity {
                 linear: opt.bulk_viscosity.0,
                 quadratic: opt.bulk_viscosity.1,
@@ -207,6 +212,27 @@ pub fn run_solid_fe(sc: &Scenario, opt: &SolidFeOptions, out: &Path) -> Result<S
                 "{angle} deg: the solid-FE hailstone (hail solid-fe) strikes the wall normally; allowed: 0"
             ),
         });
+    }
+    // the hourglass flags, named as on the command line (the fe crate's
+    // own check names its config fields)
+    for (flag, value, hi) in [
+        ("--hourglass", Some(opt.hourglass), 1.0),
+        ("--hourglass-failed", opt.hourglass_failed, 1.0),
+        (
+            "--hourglass-failed-viscous",
+            opt.hourglass_failed_viscous,
+            4.0,
+        ),
+    ] {
+        if let Some(k) = value {
+            if !(k.is_finite() && (0.0..=hi).contains(&k)) {
+                return Err(Error::Scenario {
+                    origin: "hail solid-fe".into(),
+                    field: flag.into(),
+                    message: format!("{k}: allowed 0 <= value <= {hi}"),
+                });
+            }
+        }
     }
     let ice = ice_model(sc)?;
     let cfg = impact_config(sc, opt);
@@ -417,6 +443,33 @@ mod tests {
         let e = run_solid_fe(&sc, &bad, &dir).unwrap_err();
         assert_eq!(e.kind(), crate::ErrorKind::Input, "{e}");
         assert!(e.to_string().contains("divisions"), "{e}");
+        for (bad, flag) in [
+            (
+                SolidFeOptions {
+                    hourglass_failed_viscous: Some(-1.0),
+                    ..opt.clone()
+                },
+                "--hourglass-failed-viscous",
+            ),
+            (
+                SolidFeOptions {
+                    hourglass_failed_viscous: Some(f64::NAN),
+                    ..opt.clone()
+                },
+                "--hourglass-failed-viscous",
+            ),
+            (
+                SolidFeOptions {
+                    hourglass_failed: Some(2.0),
+                    ..opt.clone()
+                },
+                "--hourglass-failed",
+            ),
+        ] {
+            let e = run_solid_fe(&sc, &bad, &dir).unwrap_err();
+            assert_eq!(e.kind(), crate::ErrorKind::Input, "{e}");
+            assert!(e.to_string().contains(flag), "{e}");
+        }
         std::fs::remove_dir_all(&dir).ok();
     }
 
