@@ -14,7 +14,10 @@
 //! the SPH's Monaghan artificial stress (`SimConfig::artificial_stress`),
 //! `CORR=1` its corrected kernel gradient, `HG=KAPPA` the FE's hourglass
 //! stiffness (default 0.1), `HGF=KAPPA` the FE's hourglass stiffness of
-//! failed elements (`UlConfig::hourglass_failed`; default: `HG`'s).
+//! failed elements (`UlConfig::hourglass_failed`; default: `HG`'s),
+//! `HGV=KAPPA_V` the FE's viscous hourglass coefficient of failed elements
+//! (`UlConfig::hourglass_failed_viscous`; default none; docs/solid-phase.md
+//! section 14), `B1=.. B2=..` the FE's bulk viscosity (default 0, 0).
 //!
 //! Each material point (SPH particle, followed by id; FE element) is
 //! binned by its initial place: polar angle from the first-contact pole
@@ -249,11 +252,12 @@ fn fe(n_div: usize, t_end: f64) -> Record {
     });
     let solver = UlConfig {
         bulk_viscosity: BulkViscosity {
-            linear: 0.0,
-            quadratic: 0.0,
+            linear: env_f64("B1").unwrap_or(0.0),
+            quadratic: env_f64("B2").unwrap_or(0.0),
         },
         hourglass: env_f64("HG").unwrap_or(UlConfig::default().hourglass),
         hourglass_failed: env_f64("HGF"),
+        hourglass_failed_viscous: env_f64("HGV"),
         ..UlConfig::default()
     };
     let model = Tippmann::new(&IceModel::default());
