@@ -6,16 +6,18 @@
 //! run's plate bit for bit) up to `t_end_us`.
 //!
 //! `events.csv` in `out_dir`: every interface element's first damage
-//! (`onset`, any of its points at `d > 0`) and its opening (`open`, every
-//! point at `d = 1`), in time order: interface (0 = below the top ply),
+//! (`onset`, any of its points at `d > 0`), its first point at `d = 1`
+//! (`corner`: that node pair has separated) and its opening (`open`, every
+//! point at `d = 1`, what `plate.delaminated_area_m2` counts), in time
+//! order: interface (0 = below the top ply),
 //! cell, distance from the centre, the element's largest `d`, the local
 //! gap of that point (`|shear|`, normal; `mixity` = shear^2 / (shear^2 +
 //! max(normal, 0)^2), 1 = pure mode II), the largest Hashin damage of the
 //! plies above and below in that cell (did ply damage precede it?), the
 //! contact force on the plate and the centre deflection.
 //! `history.csv`: every `every_us`, the force, the deflection, the
-//! ply-damaged area and per interface the largest `d`, the onset and the
-//! opened area.
+//! ply-damaged area and per interface the largest `d`, the onset area,
+//! the area of elements with a point at `d = 1` and the opened area.
 //!
 //! Args: record t_end_us out_dir [every_us]
 use std::io::Write;
@@ -68,12 +70,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut hist = std::fs::File::create(out.join("history.csv"))?;
     let mut head = String::from("time_us,force_N,deflection_mm,ply_damaged_mm2");
     for i in 0..ni {
-        head.push_str(&format!(",i{i}_dmax,i{i}_onset_mm2,i{i}_open_mm2"));
+        head.push_str(&format!(
+            ",i{i}_dmax,i{i}_onset_mm2,i{i}_corner_mm2,i{i}_open_mm2"
+        ));
     }
     writeln!(hist, "{head}")?;
 
     let mut onset_seen = vec![false; ni * per];
     let mut open_seen = vec![false; ni * per];
+    let mut corner_seen = vec![false; ni * per];
+    let corner = |p: &[fe::cohesive::CohesivePoint; 4]| p.iter().any(|q| q.d >= 1.0);
     let (mut n_onset, mut n_open) = (0usize, 0usize);
     let mut next_hist = every;
     while let Some(step) = rec.next_step()? {
@@ -89,6 +95,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             if !onset_seen[e] && ci.onset(e) {
                 onset_seen[e] = true;
                 new.push((e, "onset"));
+            }
+            if !corner_seen[e] && corner(&st[e]) {
+                corner_seen[e] = true;
+                new.push((e, "corner"));
             }
             if !open_seen[e] && ci.opened(e) {
                 open_seen[e] = true;
@@ -117,7 +127,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let below = plate.damage_map(i + 1)[c];
                 if kind == "onset" {
                     n_onset += 1;
-                } else {
+                } else if kind == "open" {
                     n_open += 1;
                 }
                 writeln!(
@@ -158,8 +168,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .flat_map(|p| p.iter().map(|q| q.d))
                     .fold(0.0_f64, f64::max);
                 let on = r.clone().filter(|&e| ci.onset(e)).count() as f64 * cell_area;
+                let co = r.clone().filter(|&e| corner(&st[e])).count() as f64 * cell_area;
                 let op = r.filter(|&e| ci.opened(e)).count() as f64 * cell_area;
-                line.push_str(&format!(",{dmax:.4},{:.2},{:.2}", on * 1e6, op * 1e6));
+                line.push_str(&format!(
+                    ",{dmax:.4},{:.2},{:.2},{:.2}",
+                    on * 1e6,
+                    co * 1e6,
+                    op * 1e6
+                ));
             }
             writeln!(hist, "{line}")?;
         }
