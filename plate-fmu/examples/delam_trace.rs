@@ -19,7 +19,13 @@
 //! ply-damaged area and per interface the largest `d`, the onset area,
 //! the area of elements with a point at `d = 1` and the opened area.
 //!
-//! Args: record t_end_us out_dir [every_us]
+//! With `full-strength` as a fifth argument the replayed plate has
+//! `strength_reduction = false` (onset at the ply's full strengths, no
+//! Bazant-Oh reduction): the same recorded load on plies that are not
+//! weakened below the interfaces' strength (an open-loop diagnostic: the
+//! load does not respond to the changed plate).
+//!
+//! Args: record t_end_us out_dir [every_us] [full-strength]
 use std::io::Write;
 use std::path::Path;
 
@@ -29,7 +35,7 @@ use plate_fmu::Plate;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().collect();
     if a.len() < 4 {
-        return Err("args: record t_end_us out_dir [every_us]".into());
+        return Err("args: record t_end_us out_dir [every_us] [full-strength]".into());
     }
     let rec_path = Path::new(&a[1]);
     let t_end = a[2].parse::<f64>()? * 1e-6;
@@ -43,7 +49,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(out)?;
 
     let mut rec = Record::open(rec_path)?;
-    let params = rec.params().clone();
+    let mut params = rec.params().clone();
+    match a.get(5).map(String::as_str) {
+        None => {}
+        Some("full-strength") => {
+            params.strength_reduction = false;
+            println!("replayed with strength_reduction = false");
+        }
+        Some(o) => {
+            return Err(format!("fifth argument: \"full-strength\" or none, not {o:?}").into())
+        }
+    }
     let mut plate = Plate::new(params.clone())?;
     if plate.cohesive().is_none() {
         return Err("the record's plate has no cohesive interfaces (target.plate.cohesive)".into());
