@@ -666,29 +666,38 @@ mod tests {
             v0: h * h * h,
         };
         let dt = 1e-10;
-        let step = |x: &Nodes, v: &Nodes, kv: f64, failed: bool, st: &mut UlState| {
-            st.mat.failed |= failed;
-            let (xm, xn) = advanced(x, v, dt);
-            element_step(
-                &mat,
-                &el,
-                (0.1, 0.0),
-                kv,
-                BulkViscosity::NONE,
-                &xm,
-                &xn,
-                v,
-                dt,
-                st,
-            )
-        };
+        let step =
+            |el: &UlElement, x: &Nodes, v: &Nodes, kv: f64, failed: bool, st: &mut UlState| {
+                st.mat.failed |= failed;
+                let (xm, xn) = advanced(x, v, dt);
+                element_step(
+                    &mat,
+                    el,
+                    (0.1, 0.0),
+                    kv,
+                    BulkViscosity::NONE,
+                    &xm,
+                    &xn,
+                    v,
+                    dt,
+                    st,
+                )
+            };
         // the expected force: c_v a / 8 on every node, sign of h_1
         let rho = mat.rho0();
         let c = ((mat.bulk_modulus() + 4.0 / 3.0 * mat.shear_modulus()) / rho).sqrt();
         let cv = kv * rho * c * h * h * h * 1.5f64.sqrt() / h;
         let a = 0.5;
-        let f1 = step(&cube, &mode(a), kv, true, &mut UlState::default()).f;
-        let f2 = step(&cube, &mode(2.0 * a), kv, true, &mut UlState::default()).f;
+        let f1 = step(&el, &cube, &mode(a), kv, true, &mut UlState::default()).f;
+        let f2 = step(
+            &el,
+            &cube,
+            &mode(2.0 * a),
+            kv,
+            true,
+            &mut UlState::default(),
+        )
+        .f;
         for n in 0..8 {
             let want = cv * a / 8.0 * XI[n][1] * XI[n][2];
             assert!(
@@ -753,22 +762,9 @@ mod tests {
             let v: Nodes = std::array::from_fn(|n| {
                 std::array::from_fn(|i| 1.0 + (0..3).map(|j| grad[i][j] * x[n][j]).sum::<f64>())
             });
-            let (xm, xn) = advanced(&x, &v, dt);
             let run = |kv: f64| {
                 let mut st = UlState::default();
-                st.mat.failed = true;
-                let ev = element_step(
-                    &mat,
-                    &el_d,
-                    (0.1, 0.0),
-                    kv,
-                    BulkViscosity::NONE,
-                    &xm,
-                    &xn,
-                    &v,
-                    dt,
-                    &mut st,
-                );
+                let ev = step(&el_d, &x, &v, kv, true, &mut st);
                 (ev.f, st.hourglass_work)
             };
             let (fa, wa) = run(kv);
@@ -788,8 +784,8 @@ mod tests {
         // intact element: bit for bit the same with and without it
         for v in [mode(a), mode(-3.0)] {
             let (mut sa, mut sb) = (UlState::default(), UlState::default());
-            let ea = step(&cube, &v, kv, false, &mut sa);
-            let eb = step(&cube, &v, 0.0, false, &mut sb);
+            let ea = step(&el, &cube, &v, kv, false, &mut sa);
+            let eb = step(&el, &cube, &v, 0.0, false, &mut sb);
             assert_eq!(ea, eb);
             assert_eq!(sa, sb);
         }
@@ -807,38 +803,8 @@ mod tests {
                     z - 0.5
                 })
             });
-            let ea = {
-                sa.mat.failed = true;
-                let (xm, xn) = advanced(&xs, &v, dt);
-                element_step(
-                    &mat,
-                    &el_d,
-                    (0.1, 0.0),
-                    kv,
-                    BulkViscosity::NONE,
-                    &xm,
-                    &xn,
-                    &v,
-                    dt,
-                    &mut sa,
-                )
-            };
-            let eb = {
-                sb.mat.failed = true;
-                let (xm, xn) = advanced(&xs, &v, dt);
-                element_step(
-                    &mat,
-                    &el_d,
-                    (0.1, 0.0),
-                    0.0,
-                    BulkViscosity::NONE,
-                    &xm,
-                    &xn,
-                    &v,
-                    dt,
-                    &mut sb,
-                )
-            };
+            let ea = step(&el_d, &xs, &v, kv, true, &mut sa);
+            let eb = step(&el_d, &xs, &v, 0.0, true, &mut sb);
             for n in 0..8 {
                 for i in 0..3 {
                     fv += (ea.f[n][i] - eb.f[n][i]) * v[n][i] * dt;
