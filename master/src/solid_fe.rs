@@ -132,11 +132,28 @@ pub struct FirstFailureSummary {
     pub centroid_m: Vec<[f64; 3]>,
 }
 
+/// The `hail solid-fe` flag that sets a field of `fe::impact::UlConfig`
+/// (the fe crate's range check names the field; the error names the flag
+/// as the user typed it).
+fn flag_of(field: &str) -> Option<&'static str> {
+    match field {
+        "hourglass" => Some("--hourglass"),
+        "hourglass_failed" => Some("--hourglass-failed"),
+        "hourglass_failed_viscous" => Some("--hourglass-failed-viscous"),
+        f if f.starts_with("bulk_viscosity.") => Some("--bulk-viscosity"),
+        _ => None,
+    }
+}
+
 fn fe_error(e: FeError) -> Error {
     match e {
         FeError::OutOfRange { .. } | FeError::Mesh(_) | FeError::Input(_) => Error::Scenario {
             origin: "hail solid-fe".into(),
-            field: "(fe)".into(),
+            field: match &e {
+                FeError::OutOfRange { name, .. } => flag_of(name).unwrap_or("(fe)"),
+                _ => "(fe)",
+            }
+            .into(),
             message: e.to_string(),
         },
         e => Error::RunFailed {
@@ -212,27 +229,6 @@ pub fn run_solid_fe(sc: &Scenario, opt: &SolidFeOptions, out: &Path) -> Result<S
                 "{angle} deg: the solid-FE hailstone (hail solid-fe) strikes the wall normally; allowed: 0"
             ),
         });
-    }
-    // the hourglass flags, named as on the command line (the fe crate's
-    // own check names its config fields)
-    for (flag, value, hi) in [
-        ("--hourglass", Some(opt.hourglass), 1.0),
-        ("--hourglass-failed", opt.hourglass_failed, 1.0),
-        (
-            "--hourglass-failed-viscous",
-            opt.hourglass_failed_viscous,
-            4.0,
-        ),
-    ] {
-        if let Some(k) = value {
-            if !(k.is_finite() && (0.0..=hi).contains(&k)) {
-                return Err(Error::Scenario {
-                    origin: "hail solid-fe".into(),
-                    field: flag.into(),
-                    message: format!("{k}: allowed 0 <= value <= {hi}"),
-                });
-            }
-        }
     }
     let ice = ice_model(sc)?;
     let cfg = impact_config(sc, opt);
