@@ -372,49 +372,59 @@ pub fn element_step<M: ConstitutiveModel>(
                 sig[i][0] * g_new.b[0][n] + sig[i][1] * g_new.b[1][n] + sig[i][2] * g_new.b[2][n];
         }
     }
-    // FB81 stiffness hourglass, rate form in the current configuration
-    if kappa_hg > 0.0 {
+    // FB81 hourglass control in the current configuration: the hourglass
+    // rates `qdot_ia = v_iI gamma_aI`, computed once for the stiffness form
+    // and, in failed elements (opt-in), the viscous form
+    let cv = if st.mat.failed && kappa_viscous > 0.0 {
+        viscous_hourglass_coefficient(kappa_viscous, rho, c, vol, g_new.bb())
+    } else {
+        0.0
+    };
+    if kappa_hg > 0.0 || cv > 0.0 {
         let gam = g_new.gamma(x_new);
-        let khg = kappa_hg * m_mod * vol * g_new.bb();
-        for al in 0..4 {
-            for i in 0..3 {
-                let mut qd = 0.0;
+        let qd: [[f64; 3]; 4] = std::array::from_fn(|al| {
+            std::array::from_fn(|i| {
+                let mut r = 0.0;
                 for n in 0..8 {
-                    qd += v[n][i] * gam[al][n];
+                    r += v[n][i] * gam[al][n];
                 }
-                let q_old = st.q_hg[al][i];
-                let q_new = q_old + khg * dt * qd;
-                st.q_hg[al][i] = q_new;
-                st.hourglass_work += 0.5 * (q_old + q_new) * qd * dt;
-                for n in 0..8 {
-                    f[n][i] += q_new * gam[al][n];
+                r
+            })
+        });
+        // stiffness form, rate form: `Q += k dt qdot`, stored
+        if kappa_hg > 0.0 {
+            let khg = kappa_hg * m_mod * vol * g_new.bb();
+            for al in 0..4 {
+                for i in 0..3 {
+                    let q_old = st.q_hg[al][i];
+                    let q_new = q_old + khg * dt * qd[al][i];
+                    st.q_hg[al][i] = q_new;
+                    st.hourglass_work += 0.5 * (q_old + q_new) * qd[al][i] * dt;
+                    for n in 0..8 {
+                        f[n][i] += q_new * gam[al][n];
+                    }
+                }
+            }
+        }
+        // viscous form: `Q_ia = c_v qdot_ia`, a force on the hourglass
+        // velocity alone, no stored stress; dissipated, `Q qdot dt >= 0`
+        if cv > 0.0 {
+            for al in 0..4 {
+                for i in 0..3 {
+                    let q = cv * qd[al][i];
+                    st.hourglass_work += q * qd[al][i] * dt;
+                    for n in 0..8 {
+                        f[n][i] += q * gam[al][n];
+                    }
                 }
             }
         }
     }
-    // stable step with the bulk-viscosity correction (Abaqus manual)
+    // stable step with the bulk-viscosity correction (Abaqus manual); the
+    // lagged-velocity damping of a mode of modal mass rho V is stable for
+    // dt c_v / (rho V) < 2: keep a factor 2 on it
     let mut dt_crit = bulk.stable_step(c, lc, trd);
-    // FB81 viscous hourglass in failed elements (opt-in): `Q_ia = c_v
-    // qdot_ia`, a force on the hourglass velocity alone, no stored stress
-    if st.mat.failed && kappa_viscous > 0.0 {
-        let gam = g_new.gamma(x_new);
-        let cv = viscous_hourglass_coefficient(kappa_viscous, rho, c, vol, g_new.bb());
-        for al in 0..4 {
-            for i in 0..3 {
-                let mut qd = 0.0;
-                for n in 0..8 {
-                    qd += v[n][i] * gam[al][n];
-                }
-                let q = cv * qd;
-                // dissipated: Q qdot dt >= 0
-                st.hourglass_work += q * qd * dt;
-                for n in 0..8 {
-                    f[n][i] += q * gam[al][n];
-                }
-            }
-        }
-        // the lagged-velocity damping of a mode of modal mass rho V is
-        // stable for dt c_v / (rho V) < 2; keep a factor 2 on it
+    if cv > 0.0 {
         dt_crit = dt_crit.min(rho * vol / cv);
     }
     UlEval {
