@@ -274,7 +274,7 @@ fn quarter_stone_is_the_full_stone_to_round_off() {
 fn viscous_hourglass_of_failed_elements_closes_the_energy_balance() {
     use fe::impact::{Symmetry, UlConfig};
     use fe::ul::BulkViscosity;
-    let run = |viscous: bool| {
+    let visc = {
         let cfg = ImpactConfig {
             divisions: 12,
             t_end: 3e-5,
@@ -282,31 +282,25 @@ fn viscous_hourglass_of_failed_elements_closes_the_energy_balance() {
             symmetry: Symmetry::Quarter,
             solver: UlConfig {
                 bulk_viscosity: BulkViscosity::NONE,
-                hourglass_failed: viscous.then_some(0.0),
-                hourglass_failed_viscous: viscous.then_some(1.0),
+                hourglass_failed: Some(0.0),
+                hourglass_failed_viscous: Some(1.0),
                 ..UlConfig::default()
             },
             ..ImpactConfig::default()
         };
         run_impact(&cfg, Tippmann::new(&IceModel::default())).unwrap()
     };
-    let (base, visc) = (run(false), run(true));
     assert!(visc.ended_early.is_none(), "{:?}", visc.ended_early);
-    let worst = |r: &ImpactRun| {
-        r.samples
-            .iter()
-            .map(|s| s.energies.balance_error().abs())
-            .fold(0.0, f64::max)
-    };
-    let (wb, wv) = (worst(&base), worst(&visc));
+    let wv = visc
+        .samples
+        .iter()
+        .map(|s| s.energies.balance_error().abs())
+        .fold(0.0, f64::max);
     let last = visc.samples.last().unwrap();
     println!(
-        "n = 12 quarter, inviscid, 30 us: balance error {wb:.2e} (stiffness) / {wv:.2e} (viscous); \
-         hourglass {:.3} / {:.3} J, failed {:.3} / {:.3}",
-        base.samples.last().unwrap().energies.hourglass,
-        last.energies.hourglass,
-        base.samples.last().unwrap().failed_fraction,
-        last.failed_fraction
+        "n = 12 quarter, inviscid, 30 us, viscous hourglass: balance error {wv:.2e}, \
+         hourglass {:.3} J, failed {:.3}",
+        last.energies.hourglass, last.failed_fraction
     );
     assert!(last.failed_fraction > 0.5, "{}", last.failed_fraction);
     // the booked viscous work is right to 2 % of itself (unbooked, the
@@ -314,7 +308,7 @@ fn viscous_hourglass_of_failed_elements_closes_the_energy_balance() {
     let booked = last.energies.hourglass;
     assert!(
         wv < 1e-3 && wv * last.energies.initial < 0.02 * booked,
-        "balance {wv:e} (default {wb:e}) of {} J against the hourglass energy {booked} J",
+        "balance {wv:e} of {} J against the hourglass energy {booked} J",
         last.energies.initial
     );
     for w in visc.samples.windows(2) {
